@@ -53,31 +53,60 @@ def test_cli_solver_choices_are_the_solver_names():
 
 @pytest.fixture
 def small_chunks(monkeypatch):
-    monkeypatch.setattr(analysis, "SWEEP_CHUNK_MIN_SPEEDS", 8)
-    monkeypatch.setattr(analysis, "SWEEP_CHUNK_MAX_SPEEDS", 16)
     monkeypatch.setattr(analysis, "POSTPROCESS_BATCH_MAX_SPEEDS", 4)
 
 
-def test_no_earlier_chunk_of_mode_sets_survives(monkeypatch, small_chunks):
-    """When the sweep solves a chunk, every ModeSet of the chunks before it is gone but the
-    last speed's shapes, which the tracker keeps to continue the lines."""
-    solve = analysis.sweep_modes
+def test_no_earlier_batch_of_mode_sets_survives(monkeypatch, small_chunks):
+    """While the sweep streams, every ModeSet of the batches already post-processed is gone
+    but the last speed's shapes, which the tracker keeps to continue the lines: what is alive
+    is bounded by the batch in hand, not by the number of speeds."""
+    stream = analysis.iter_sweep_modes
     alive: list[weakref.ref] = []
-    calls = []
+    counts = []
 
     def watching(*args, **kwargs):
-        gc.collect()
-        calls.append(sum(r() is not None for r in alive))
-        sets = solve(*args, **kwargs)
-        alive.extend(weakref.ref(s.shapes) for s in sets)
-        return sets
+        for modes in stream(*args, **kwargs):
+            gc.collect()
+            counts.append(sum(r() is not None for r in alive))
+            alive.append(weakref.ref(modes.shapes))
+            yield modes
 
-    monkeypatch.setattr(analysis, "sweep_modes", watching)
+    monkeypatch.setattr(analysis, "iter_sweep_modes", watching)
     system = synthesize([point_rotor()])
     result = analysis.campbell(system, np.linspace(0.0, 3000.0, 50), n_modes=3)
-    assert len(calls) == 4  # 50 speeds in chunks of at most 16
-    assert max(calls) <= 1
+    assert len(counts) == 50
+    assert max(counts) <= 4 + 1  # the batch being gathered and the tracker's last speed
     assert all(r.shapes is None for r in result.modal_results)
+
+
+def test_streamed_sweep_runs_ahead_by_a_bounded_window(monkeypatch):
+    """The workers run ahead of the caller by at most two chunks per worker of at most
+    STREAM_WINDOW_BYTES / (4 n_workers) each; the ModeSets come in the order of the speeds and
+    equal the ones of the list sweep."""
+    from factories import small_spindle
+    from spindyn.solvers import sweep
+
+    system = small_spindle(n_disks=2)
+    per_speed = 16 * system.n_dofs * 8
+    monkeypatch.setattr(sweep, "STREAM_WINDOW_BYTES", 4 * 2 * per_speed * 3)  # chunks of 3
+    speeds = np.linspace(0.0, 1000.0, 40)
+    handed, solved = [], []
+    solve = sweep._checked
+
+    def counting(path, state, system_, request, w):
+        solved.append(w)
+        return solve(path, state, system_, request, w)
+
+    monkeypatch.setattr(sweep, "_checked", counting)
+    streamed = sweep.iter_sweep_modes(system, speeds, 8, n_workers=2, solver="sparse")
+    for modes in streamed:
+        handed.append(modes.spin_speed_rad_s)
+        assert len(solved) - len(handed) <= 2 * 2 * 3  # threads: the counter sees every solve
+    np.testing.assert_array_equal(handed, speeds)
+    listed = sweep.sweep_modes(system, speeds[:5], 8, n_workers=1, solver="sparse")
+    again = list(sweep.iter_sweep_modes(system, speeds[:5], 8, n_workers=2, solver="sparse"))
+    for a, b in zip(listed, again, strict=True):
+        np.testing.assert_allclose(a.frequencies_hz, b.frequencies_hz, rtol=1e-12)
 
 
 def test_memory_is_flat_in_the_number_of_speeds(tmp_path, small_chunks):

@@ -6,9 +6,11 @@ as the object ``spindyn.load_model`` returns) or an assembled ``SpinningSystem``
 
 from __future__ import annotations
 
+import contextlib
+import functools
 from array import array
 from collections import Counter
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +24,7 @@ from spindyn.modes.signature import energy_signs
 from spindyn.modes.tracking import ModeTracker
 from spindyn.modeset import ModeSet
 from spindyn.results import CampbellResult, CsvStream, ModalResult
-from spindyn.solvers.sweep import sweep_modes
+from spindyn.solvers.sweep import iter_sweep_modes
 from spindyn.system import SpinningSystem
 from spindyn.units import rpm_to_rad_s
 
@@ -38,17 +40,6 @@ lines keep their identity where they leave the band through its top edge."""
 
 CLUSTER_TOLERANCE = 1e-6
 """Relative frequency gap within which modes at the window's edge are kept or dropped together."""
-
-SWEEP_CHUNK_BYTES = 64 * 2**20
-"""Mode shapes (bytes) one call of the sweep may return at once: longer sweeps are solved in
-chunks of speeds and each chunk is post-processed (tracked, named, written) and dropped before
-the next, so memory does not grow with the number of speeds."""
-
-SWEEP_CHUNK_MIN_SPEEDS = 64
-"""Fewest speeds per chunk (each chunk re-does the solver's once-per-sweep set-up)."""
-
-SWEEP_CHUNK_MAX_SPEEDS = 256
-"""Most speeds per chunk (bounds the per-ModeSet overhead on tiny models too)."""
 
 
 def _lowest(modes: ModeSet, n_modes: int) -> NDArray[np.int64]:
@@ -118,15 +109,30 @@ def solve_named_modes(
 ) -> list[ModeSet]:
     """Modes at every speed (the lowest ``n_modes``, or every mode below
     ``max_frequency_hz`` [Hz]), with degenerate clusters resolved by the spin direction."""
-    sets = sweep_modes(
+    stream = _resolved_stream(system, spin_speeds_rpm, n_modes, solver, progress, max_frequency_hz)
+    with contextlib.closing(stream):
+        return list(stream)
+
+
+def _resolved_stream(
+    system: SpinningSystem,
+    spin_speeds_rpm: Sequence[float],
+    n_modes: int,
+    solver: str,
+    progress: Callable[[int, int], None] | None,
+    max_frequency_hz: float | None,
+) -> Generator[ModeSet, None, None]:
+    """The streamed sweep (``iter_sweep_modes``) with each speed's degenerate clusters
+    resolved by the solver's workers (eq. N.3)."""
+    return iter_sweep_modes(
         system,
         list(rpm_to_rad_s(spin_speeds_rpm)),
         n_modes,
         solver=solver,
         progress=progress,
         max_frequency_hz=max_frequency_hz,
+        finish=functools.partial(_resolved, system),
     )
-    return resolve_degenerate_mode_sets(system, sets)
 
 
 def modes(
@@ -149,16 +155,6 @@ def modes(
     return modal_result(system, mode_set, speed, keep_shapes)
 
 
-def sweep_chunks(n_speeds: int, n_dofs: int, n_modes: int) -> list[slice]:
-    """Consecutive chunks of a sweep's speeds whose shapes (complex, n_dofs x n_modes per
-    speed) stay within ``SWEEP_CHUNK_BYTES``, with ``SWEEP_CHUNK_MIN_SPEEDS`` to
-    ``SWEEP_CHUNK_MAX_SPEEDS`` speeds each: all of one size but the last, so that the peak
-    memory of a sweep does not depend on its number of speeds."""
-    per_speed = 16 * max(n_dofs, 1) * max(n_modes, 1)
-    size = min(SWEEP_CHUNK_MAX_SPEEDS, max(SWEEP_CHUNK_MIN_SPEEDS, SWEEP_CHUNK_BYTES // per_speed))
-    return [slice(a, min(a + size, n_speeds)) for a in range(0, n_speeds, size)]
-
-
 POSTPROCESS_BATCH_BYTES = 8 * 2**20
 """Mode shapes (bytes) tracked, named and written together (one sparse product for all)."""
 
@@ -174,31 +170,27 @@ def _streamed_batches(
     progress: Callable[[int, int], None] | None,
     max_frequency_hz: float | None = None,
 ) -> Iterator[list[ModeSet]]:
-    """The ModeSets of every speed in order, degenerate clusters resolved, in batches of
-    consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes; solved chunk by chunk
-    (``sweep_chunks``) so that only one chunk's shapes, and one batch's copies, are alive."""
-    total = len(speeds_rpm)
+    """The ModeSets of every speed in order, degenerate clusters resolved (by the solver's
+    workers), in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of
+    shapes, taken from the streamed sweep (``iter_sweep_modes``) as they are certified: only
+    the batch in hand and what the solver runs ahead are alive."""
     per_speed = 16 * max(system.n_dofs, 1) * max(n_modes, 1)
-    batch = max(1, min(POSTPROCESS_BATCH_MAX_SPEEDS, POSTPROCESS_BATCH_BYTES // per_speed))
-    for chunk in sweep_chunks(total, system.n_dofs, n_modes):
-        offset = chunk.start
+    size = max(1, min(POSTPROCESS_BATCH_MAX_SPEEDS, POSTPROCESS_BATCH_BYTES // per_speed))
+    stream = _resolved_stream(system, list(speeds_rpm), n_modes, solver, progress, max_frequency_hz)
+    with contextlib.closing(stream):
+        batch: list[ModeSet] = []
+        for modes in stream:
+            batch.append(modes)
+            if len(batch) == size:
+                yield batch
+                batch = []
+        if batch:
+            yield batch
 
-        def shifted(done: int, _total: int, offset: int = offset) -> None:
-            if progress is not None:
-                progress(offset + done, total)
 
-        sets = sweep_modes(
-            system,
-            list(rpm_to_rad_s(speeds_rpm[chunk])),
-            n_modes,
-            solver=solver,
-            progress=shifted if progress else None,
-            max_frequency_hz=max_frequency_hz,
-        )
-        while sets:  # resolve and hand over each batch, dropping the chunk's references to it
-            head, sets = sets[:batch], sets[batch:]
-            yield resolve_degenerate_mode_sets(system, head, overwrite=True)  # ours alone
-            del head
+def _resolved(system: SpinningSystem, modes: ModeSet) -> ModeSet:
+    """One fresh ModeSet with its degenerate clusters resolved in place (eq. N.3)."""
+    return resolve_degenerate_mode_sets(system, [modes], overwrite=True)[0]
 
 
 class _CampbellLines:

@@ -50,6 +50,10 @@ class ModeSet:
     complete_below_hz : every mode of the model below this frequency [Hz] is in the set
         (inertia count or spectrum bound, eq. S.24); NaN where the path could not decide.
     attempts : every solver path tried for this speed, in order, the accepted one last.
+    mass_shapes, velocity_shapes : M x and D(Omega) x, same columns as ``shapes``, as the
+        certification formed them (eq. S.10), so that mode identification does not multiply
+        by the model again; None where not kept. Whoever changes ``shapes`` changes or drops
+        them.
     """
 
     spin_speed_rad_s: float
@@ -63,6 +67,8 @@ class ModeSet:
     rounding_bounds: NDArray[np.float64] | None = None
     complete_below_hz: float = math.nan
     attempts: tuple[Attempt, ...] = field(default=())
+    mass_shapes: NDArray[np.complex128] | None = field(default=None, repr=False)
+    velocity_shapes: NDArray[np.complex128] | None = field(default=None, repr=False)
 
     @property
     def n_modes(self) -> int:
@@ -103,4 +109,6 @@ class ModeSet:
             left_shapes=None if self.left_shapes is None else self.left_shapes[:, keep],
             error_bounds=None if self.error_bounds is None else self.error_bounds[keep],
             rounding_bounds=None if self.rounding_bounds is None else self.rounding_bounds[keep],
+            mass_shapes=None if self.mass_shapes is None else self.mass_shapes[:, keep],
+            velocity_shapes=None if self.velocity_shapes is None else self.velocity_shapes[:, keep],
         )

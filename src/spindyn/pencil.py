@@ -224,6 +224,18 @@ class ParametricPencil:
             out = out + abs(c) * (abs(a) @ abs_x)
         return np.asarray(out + abs_lambda * d_x)
 
+    def rounding_forms(
+        self,
+        spin_speed_rad_s: float,
+        shapes: NDArray[np.complex128],
+        left_shapes: NDArray[np.complex128],
+        abs_lambda: NDArray[np.float64],
+    ) -> NDArray[np.float64]:
+        """|y|^T (|lambda|^2 |M| + |lambda| |D| + |K|) |x| per column: the numerator of the
+        rounding part of the eigenvalue error bound (eq. S.28)."""
+        scale = self.absolute_products(spin_speed_rad_s, np.abs(shapes), abs_lambda)
+        return np.asarray(np.einsum("ij,ij->j", np.abs(left_shapes), scale))
+
 
 def is_symmetric(matrix: sp.spmatrix, sign: float = 1.0) -> bool:
     """A = sign A^T to ``SYMMETRY_TOLERANCE`` (sign -1: skew)."""

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.modes.stacked import herm_product, real_times
@@ -77,46 +78,105 @@ def resolve_degenerate_mode_sets(
 ) -> list[ModeSet]:
     """``resolve_degenerate_modes`` for many ModeSets (speeds) at once (eq. N.3).
 
-    The clusters of all sets are gathered by size: two sparse products M X, G1 X for all their
-    columns, then per cluster the small Cholesky factor, Hermitian eigenproblem and rotation.
+    The clusters of all sets are gathered by size: M X and G1 X of all their columns (from the
+    sets' ``mass_shapes`` and ``velocity_shapes`` where they have them, else two sparse
+    products), then per cluster the small Cholesky factor, Hermitian eigenproblem and rotation.
     ``overwrite``: the caller owns the sets' shape arrays, whose cluster columns are then
-    rotated in place (no copy of the shapes).
+    rotated in place (no copy of the shapes); ``mass_shapes`` and ``velocity_shapes`` are
+    rotated with them.
     """
     sets = list(mode_sets)
     if system.gyroscopic_per_rad_s.nnz == 0:
         return sets
     # (set, columns) of every cluster, grouped by cluster size
-    by_size: dict[int, list[tuple[int, NDArray[np.int64]]]] = {}
+    by_size: dict[int, list[tuple[int, NDArray[np.int64] | slice]]] = {}
     for i, modes in enumerate(sets):
         elastic = np.flatnonzero(~modes.is_rigid_body)
         lam = modes.eigenvalues[elastic]
         for c in frequency_clusters(modes.frequencies_hz[elastic], relative_gap, lam):
-            by_size.setdefault(len(c), []).append((i, elastic[c]))
+            by_size.setdefault(len(c), []).append((i, consecutive_columns(elastic[c])))
     if not by_size:
         return sets
     touched = {i for g in by_size.values() for i, _ in g}
+
+    def owned(a: NDArray[np.complex128] | None) -> NDArray[np.complex128] | None:
+        return a if overwrite or a is None else a.copy()
+
     new_shapes = {i: sets[i].shapes if overwrite else sets[i].shapes.copy() for i in touched}
-    for p, clusters in by_size.items():
+    new_mass = {i: owned(sets[i].mass_shapes) for i in touched}
+    new_velocity = {i: owned(sets[i].velocity_shapes) for i in touched}
+    for clusters in by_size.values():
         x = np.stack([sets[i].shapes[:, cols] for i, cols in clusters])  # (c, n, p)
-        n_clusters, n = x.shape[0], x.shape[1]
-        flat = np.ascontiguousarray(x.transpose(1, 0, 2).reshape(n, n_clusters * p))
-        per_cluster = (n, n_clusters, p)
-        mx = np.ascontiguousarray(
-            real_times(system.mass, flat).reshape(per_cluster).transpose(1, 0, 2)
-        )
-        gx = real_times(system.gyroscopic_per_rad_s, flat).reshape(per_cluster).transpose(1, 0, 2)
-        del flat
+        mx, gx = _cluster_products(system, sets, clusters, x)
         for j, (i, cols) in enumerate(clusters):
-            new_shapes[i][:, cols] = _resolved_cluster(x[j], mx[j], np.ascontiguousarray(gx[j]))
-    return [replace(m, shapes=new_shapes[i]) if i in new_shapes else m for i, m in enumerate(sets)]
+            turn = _resolved_cluster(x[j], mx[j], np.ascontiguousarray(gx[j]))
+            new_shapes[i][:, cols] = x[j] @ turn
+            for products in (new_mass[i], new_velocity[i]):
+                if products is not None:
+                    products[:, cols] = products[:, cols] @ turn
+    return [
+        replace(
+            m,
+            shapes=new_shapes[i],
+            mass_shapes=new_mass[i],
+            velocity_shapes=new_velocity[i],
+        )
+        if i in new_shapes
+        else m
+        for i, m in enumerate(sets)
+    ]
+
+
+def consecutive_columns(cols: NDArray[np.int64]) -> NDArray[np.int64] | slice:
+    """A cluster's columns as a slice where they are consecutive (always, for clusters of
+    sorted frequencies): a strided view instead of a gather of whole rows."""
+    if len(cols) and np.all(np.diff(cols) == 1):
+        return slice(int(cols[0]), int(cols[-1]) + 1)
+    return cols
+
+
+def _cluster_products(
+    system: SpinningSystem,
+    sets: list[ModeSet],
+    clusters: list[tuple[int, NDArray[np.int64] | slice]],
+    x: NDArray[np.complex128],
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """M X and G1 X of clusters of one size, each (c, n, p): from the products the
+    certification formed (G1 x = D x / Omega without damping), else by one sparse product
+    for all of them."""
+    n_clusters, n, p = x.shape
+
+    def product(matrix: sp.spmatrix) -> NDArray[np.complex128]:
+        flat = np.ascontiguousarray(x.transpose(1, 0, 2).reshape(n, n_clusters * p))
+        out = real_times(matrix, flat).reshape(n, n_clusters, p).transpose(1, 0, 2)
+        return np.ascontiguousarray(out)
+
+    masses = [sets[i].mass_shapes for i, _ in clusters]
+    if all(m is not None for m in masses):
+        mx = np.stack([m[:, cols] for m, (_, cols) in zip(masses, clusters, strict=True)])  # type: ignore[index]
+    else:
+        mx = product(system.mass)
+    plain = not system.damping.nnz and not any(t.role == "velocity" for t in system.speed_terms)
+    velocities = [sets[i].velocity_shapes for i, _ in clusters]
+    spins = [sets[i].spin_speed_rad_s for i, _ in clusters]
+    if plain and all(v is not None and w != 0.0 for v, w in zip(velocities, spins, strict=True)):
+        gx = np.stack(
+            [
+                v[:, cols] / w  # type: ignore[index]
+                for v, w, (_, cols) in zip(velocities, spins, clusters, strict=True)
+            ]
+        )
+    else:
+        gx = product(system.gyroscopic_per_rad_s)
+    return mx, gx
 
 
 def _resolved_cluster(
     x: NDArray[np.complex128], mx: NDArray[np.complex128], gx: NDArray[np.complex128]
 ) -> NDArray[np.complex128]:
-    """One cluster X (n, p) rotated into the eigenbasis of i X^H G1 X (eq. N.3), from X, M X
-    and G1 X: M-orthonormalised (X L^-H; the solver's basis may be skewed), each column then
-    scaled to x^H M x = 1 with its largest entry real > 0."""
+    """The (p, p) change of basis X -> X T of one cluster X (n, p) into the eigenbasis of
+    i X^H G1 X (eq. N.3), from X, M X and G1 X: M-orthonormalised (X L^-H; the solver's basis
+    may be skewed), each column then scaled to x^H M x = 1 with its largest entry real > 0."""
     chol = np.linalg.cholesky(herm_product(x, mx))
     inv_h = np.linalg.inv(chol).conj().T
     herm = 1j * (inv_h.conj().T @ herm_product(x, gx) @ inv_h)
@@ -128,4 +188,4 @@ def _resolved_cluster(
     )
     scale = 1.0 / np.sqrt(np.where(modal_mass > 0, modal_mass, 1.0))
     peak = new[np.argmax(np.abs(new), axis=0), np.arange(new.shape[1])]
-    return new * (scale * np.abs(peak) / np.where(peak == 0, 1.0, peak))
+    return turn * (scale * np.abs(peak) / np.where(peak == 0, 1.0, peak))[None, :]

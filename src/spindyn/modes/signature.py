@@ -29,13 +29,19 @@ def energy_signs(pencil: ParametricPencil, modes: ModeSet) -> NDArray[np.int8]:
     Parameters
     ----------
     pencil : the system (M and D(Omega) at the modes' spin speed).
-    modes : the modes (Im lambda >= 0).
+    modes : the modes (Im lambda >= 0); their ``mass_shapes`` and ``velocity_shapes`` are used
+        where present.
     """
     x = np.asarray(modes.shapes, dtype=complex)
     if x.shape[1] == 0:
         return np.zeros(0, dtype=np.int8)
-    mass_x, vel_x, _ = pencil.products(modes.spin_speed_rad_s, x, stiffness=False)
-    value = np.einsum("ij,ij->j", x.conj(), 2.0 * modes.eigenvalues * mass_x + vel_x).imag
+    if modes.mass_shapes is not None and modes.velocity_shapes is not None:
+        mass_x, vel_x = modes.mass_shapes, modes.velocity_shapes
+    else:
+        mass_x, vel_x, _ = pencil.products(modes.spin_speed_rad_s, x, stiffness=False)
+    # Im(conj(x) y) = Re x Im y - Im x Re y, on real views: no conjugated copy of x
+    y = 2.0 * modes.eigenvalues * mass_x + vel_x
+    value = np.einsum("ij,ij->j", x.real, y.imag) - np.einsum("ij,ij->j", x.imag, y.real)
     signs = np.where(value < 0, -1, 1).astype(np.int8)
     signs[np.asarray(modes.is_rigid_body, dtype=bool)] = 1
     return signs

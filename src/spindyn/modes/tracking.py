@@ -24,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from spindyn.modes.degenerate import frequency_clusters
+from spindyn.modes.degenerate import consecutive_columns, frequency_clusters
 from spindyn.modes.stacked import herm_product, real_times
 from spindyn.modeset import ModeSet
 
@@ -117,7 +117,7 @@ class ModeTracker:
             return []
         own = overwrite and len(sets) == 1 and sets[0].shapes.flags.c_contiguous
         all_x = sets[0].shapes if own else np.ascontiguousarray(np.hstack([m.shapes for m in sets]))
-        all_mx = real_times(self.mass, all_x)
+        all_mx = _mass_products(self.mass, sets, all_x, own)
         bounds = np.cumsum([0, *counts])
         out = []
         for s, (modes, a, b) in enumerate(zip(sets, bounds[:-1], bounds[1:], strict=True)):
@@ -140,7 +140,7 @@ class ModeTracker:
                 )
                 if aligned is not None:
                     x, mx = aligned
-                    modes = replace(modes, shapes=x)
+                    modes = replace(modes, shapes=x, mass_shapes=mx, velocity_shapes=None)
                 mac = _mac(prev_x, prev_mx, x, mx)
                 differ = prev_kappa[:, None] != kappa[None, :]
                 if np.any(differ):  # a line through 0 Hz: compare with conj(x) (eq. C.6)
@@ -154,6 +154,19 @@ class ModeTracker:
             self._previous = (x, mx, ids, kappa)
             out.append((ids, modes))
         return out
+
+
+def _mass_products(
+    mass: sp.spmatrix, sets: list[ModeSet], all_x: NDArray[np.complex128], own: bool
+) -> NDArray[np.complex128]:
+    """M X of the sets' shapes side by side: their ``mass_shapes`` where every set has them
+    (the certification formed them), else one sparse product."""
+    products = [m.mass_shapes for m in sets]
+    if any(p is None for p in products):
+        return real_times(mass, all_x)
+    if own:
+        return products[0]  # type: ignore[return-value]
+    return np.ascontiguousarray(np.hstack(products))  # type: ignore[arg-type]
 
 
 def track_modes(
@@ -215,13 +228,15 @@ def _align(
         return None
     if not overwrite:
         x, mx = x.copy(), mx.copy()
-    for cluster in clusters:
-        xc = x[:, cluster]  # (n, p), a copy
+    for members in clusters:
+        p = len(members)
+        cluster = consecutive_columns(members)  # consecutive: a strided view, not a gather of rows
+        xc = np.array(x[:, cluster])  # (n, p), a copy
         overlap = herm_product(xc, prev_mx)  # (p, k_previous)
         # the p previous modes that overlap the cluster most, in their own order: then column
         # j of the aligned cluster continues the j-th of them (a tie in overlap, as between
         # the modes of identical disks, cannot reorder the lines)
-        best = np.sort(np.argsort(-np.sum(np.abs(overlap) ** 2, axis=0))[: len(cluster)])
+        best = np.sort(np.argsort(-np.sum(np.abs(overlap) ** 2, axis=0))[:p])
         left, _, right_h = np.linalg.svd(overlap[:, best])
         turn = left @ right_h
         x[:, cluster] = xc @ turn

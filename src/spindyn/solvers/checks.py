@@ -19,7 +19,6 @@ from numpy.typing import NDArray
 from spindyn.modeset import ModeSet
 from spindyn.pencil import ParametricPencil, real_times, scaled_residuals
 from spindyn.solvers.left_vectors import LEFT_VECTOR_MAX_DOFS, left_eigenvectors
-from spindyn.system import SpinningSystem
 
 RIGID_BODY_FREQUENCY_HZ = 0.05
 """Modes below this frequency are rigid-body modes (reported at exactly 0 Hz)."""
@@ -89,7 +88,7 @@ NULL_SPACE_ROUNDING_TOLERANCE = 1e-13
 whatever its Rayleigh quotient (eq. S.4)."""
 
 
-def rigid_body_shapes(system: SpinningSystem, spin_speed_rad_s: float) -> NDArray[np.float64]:
+def rigid_body_shapes(system: ParametricPencil, spin_speed_rad_s: float) -> NDArray[np.float64]:
     """Null space of K(Omega), M-orthonormal: the rigid-body modes (eq. S.4)."""
     return stiffness_null_space(
         system.stiffness_at(spin_speed_rad_s).toarray(), system.mass.toarray()
@@ -97,7 +96,7 @@ def rigid_body_shapes(system: SpinningSystem, spin_speed_rad_s: float) -> NDArra
 
 
 def finalize_modes(
-    system: SpinningSystem,
+    system: ParametricPencil,
     spin_speed_rad_s: float,
     eigenvalues: NDArray[np.complex128],
     shapes: NDArray[np.complex128],
@@ -176,6 +175,8 @@ def finalize_modes(
         error_bounds=rounding + from_residual,
         rounding_bounds=rounding,
         complete_below_hz=complete_below_hz,
+        mass_shapes=mass_x,
+        velocity_shapes=vel,
     )
 
 
@@ -256,9 +257,7 @@ def error_bounds(
         mass_x, vel = products
     d = mag * np.abs(np.einsum("ij,ij->j", y.conj(), 2.0 * lam * mass_x + vel))
     safe_d = np.where(d > 0, d, np.inf)
-    ax, ay = np.abs(x), np.abs(y)
-    scale = system.absolute_products(spin_speed_rad_s, ax, mag)
-    rounding = ROUNDING * np.einsum("ij,ij->j", ay, scale) / safe_d
+    rounding = ROUNDING * system.rounding_forms(spin_speed_rad_s, x, y, mag) / safe_d
     if conservative:
         # Kato-Temple in the Jacobi-scaled norm (eq. S.14): rho^2 / relative gap
         rel_gap = _cluster_gaps(lam, residuals) / np.where(mag > 0, mag, 1.0)
@@ -368,5 +367,12 @@ def _normalising_factors(
         return np.ones(0, dtype=complex)
     modal_mass = np.real(np.einsum("ij,ij->j", x.conj(), mass_x))
     scale = 1.0 / np.sqrt(np.where(modal_mass > 0, modal_mass, 1.0))
+    return scale * peak_phase(x)
+
+
+def peak_phase(x: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Per column the unit factor c that makes the largest entry of c x real > 0."""
+    if x.shape[1] == 0:
+        return np.ones(0, dtype=complex)
     peak = x[np.argmax(np.abs(x), axis=0), np.arange(x.shape[1])]
-    return scale * (np.abs(peak) / np.where(peak == 0, 1.0, peak))
+    return np.abs(peak) / np.where(peak == 0, 1.0, peak)

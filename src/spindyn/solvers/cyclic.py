@@ -14,15 +14,16 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from spindyn.modeset import ModeSet
+from spindyn.pencil import real_times
 from spindyn.solvers.blas import blas_threads
-from spindyn.solvers.checks import RIGID_BODY_FREQUENCY_HZ, finalize_modes
+from spindyn.solvers.checks import RIGID_BODY_FREQUENCY_HZ, finalize_modes, peak_phase
 from spindyn.solvers.cyclic_batch import small_problem, solve_small_blocks, stack_key
 from spindyn.solvers.cyclic_whirl import whirl_modes
 from spindyn.solvers.harmonic import (
@@ -33,6 +34,7 @@ from spindyn.solvers.harmonic import (
     harmonic_transformation,
     real_fourier_matrix,
 )
+from spindyn.solvers.harmonic_pencil import harmonic_pencil
 from spindyn.solvers.hermitian import inverse_pencil_blocks
 from spindyn.solvers.lateral_basis import (
     LATERAL_BASIS_MIN_SPEEDS,
@@ -320,31 +322,47 @@ def train_lateral_basis(
 
 
 def _assemble_modes(system, dec, spin_speed_rad_s, n_modes, found, rigid) -> ModeSet:
-    """Keep the lowest modes over all blocks, map them back q = Q y, finalize (eq. S.16)."""
+    """Keep the lowest modes over all blocks, finalize them on the pencil of their blocks
+    (eq. S.34), map them back q = Q y (eq. S.16)."""
     n_rigid = sum(phi.shape[1] for _, phi in rigid)
     lam_all = np.concatenate([lam for lam, _, _ in found]) if found else np.zeros(0, complex)
     owner = np.concatenate([np.full(len(lam), i) for i, (lam, _, _) in enumerate(found)])
     column = np.concatenate([np.arange(len(lam)) for lam, _, _ in found])
     chosen = np.argsort(lam_all.imag, kind="stable")[: max(n_modes - n_rigid, 0)]
-    shapes = np.zeros((dec.n_dofs, len(chosen)), dtype=complex)
-    for i in np.unique(owner[chosen]):
+    owners = np.unique(owner[chosen])
+    blocks = tuple(sorted({found[i][1] for i in owners.tolist()} | {b for b, _ in rigid}))
+    pencil, first, basis = harmonic_pencil(system, dec, blocks)
+    shapes = np.zeros((pencil.n_dofs, len(chosen)), dtype=complex)
+    for i in owners:
         sel = np.flatnonzero(owner[chosen] == i)
         _, b, local = found[i]
-        basis = dec.block_basis(b)
-        shapes[:, sel] = basis @ local[:, column[chosen[sel]]]
-    rigid_shapes = np.zeros((dec.n_dofs, n_rigid))
+        shapes[first[b] : first[b] + local.shape[0], sel] = local[:, column[chosen[sel]]]
+    rigid_shapes = np.zeros((pencil.n_dofs, n_rigid))
     col = 0
     for b, phi in rigid:
-        rigid_shapes[:, col : col + phi.shape[1]] = dec.block_basis(b) @ phi
+        rigid_shapes[first[b] : first[b] + phi.shape[0], col : col + phi.shape[1]] = phi
         col += phi.shape[1]
-    return finalize_modes(
-        system,
+    modes = finalize_modes(
+        pencil,
         spin_speed_rad_s,
         lam_all[chosen],
         shapes,
         n_modes,
         solver="cyclic",
         rigid_shapes=rigid_shapes,
+    )
+    x = real_times(basis, modes.shapes)
+    turn = peak_phase(x)  # the largest entry of each shape real > 0, as in q (eq. S.10)
+
+    def in_q(y: NDArray[np.complex128] | None) -> NDArray[np.complex128] | None:
+        return None if y is None else real_times(basis, y) * turn
+
+    return replace(
+        modes,
+        shapes=x * turn,
+        left_shapes=in_q(modes.left_shapes),
+        mass_shapes=in_q(modes.mass_shapes),
+        velocity_shapes=in_q(modes.velocity_shapes),
     )
 
 

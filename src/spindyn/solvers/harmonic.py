@@ -252,11 +252,12 @@ def _circulant_part(block: sp.coo_matrix, disk: CyclicDisk, scale: NDArray[np.fl
     mean = np.bincount(inverse, weights=block.data) / n
     # non-circulant remainder, scaled by the row maxima (uniform over a group's columns)
     res = block.data - mean[inverse]
-    error2 = np.sum(res**2 / (scale[block.row] * scale[block.col]))
+    root = np.sqrt(scale)  # sqrt(s_i) sqrt(s_j): s_i s_j overflows for stiff parts
+    error2 = np.sum((res / root[block.row] / root[block.col]) ** 2)
     pair, d = np.divmod(keys, n)
     gr_k, gc_k = np.divmod(pair, n_groups)
-    group_scale = scale.reshape(n_groups, n).max(axis=1)
-    error2 += np.sum((n - counts) * mean**2 / (group_scale[gr_k] * group_scale[gc_k]))
+    group_root = np.sqrt(scale.reshape(n_groups, n).max(axis=1))
+    error2 += np.sum((n - counts) * (mean / group_root[gr_k] / group_root[gc_k]) ** 2)
     # alpha_k + i beta_k = sum_d c_d exp(i k phi_d) for each group pair (eq. S.17)
     pairs, pair_of = np.unique(pair, return_inverse=True)
     k_all = np.arange(n // 2 + 1)
@@ -327,11 +328,10 @@ def _transform(
     ).tocsr()
     full.sum_duplicates()
     coo = full.tocoo()
-    row_scale = scale
-    small = np.abs(coo.data) <= DROP_TOLERANCE * np.sqrt(row_scale[coo.row] * row_scale[coo.col])
-    error2 += float(
-        np.sum(coo.data[small] ** 2 / (row_scale[coo.row[small]] * row_scale[coo.col[small]]))
-    )
+    root = np.sqrt(scale)  # sqrt(s_i) sqrt(s_j): s_i s_j overflows for stiff parts
+    relative = np.abs(coo.data) / root[coo.row] / root[coo.col]
+    small = relative <= DROP_TOLERANCE
+    error2 += float(np.sum(relative[small] ** 2))
     keep = ~small
     kept = sp.csr_matrix((coo.data[keep], (coo.row[keep], coo.col[keep])), shape=(n, n))
     return kept, float(np.sqrt(error2))
@@ -428,7 +428,7 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
         transformed.append(mat)
         errors.append(err)
     coupling = max(errors)
-    if coupling > COUPLING_TOLERANCE:
+    if not coupling <= COUPLING_TOLERANCE:  # NaN included
         return None
     pattern = sum(abs(m) for m in transformed) + sp.eye(n)
     n_blocks, labels = connected_components(pattern, directed=False)

@@ -11,10 +11,12 @@ and the reasons.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import multiprocessing
-from collections.abc import Callable, Sequence
-from concurrent.futures import ThreadPoolExecutor, as_completed
+from collections import deque
+from collections.abc import Callable, Generator, Iterator, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor, as_completed
 from dataclasses import replace
 from typing import Any
 
@@ -30,7 +32,7 @@ from spindyn.solvers.protocol import NotApplicable, Request, Solver
 from spindyn.solvers.registry import SOLVER_NAMES
 from spindyn.system import SpinningSystem
 
-__all__ = ["SOLVER_NAMES", "Progress", "sweep_modes"]
+__all__ = ["SOLVER_NAMES", "Progress", "iter_sweep_modes", "sweep_modes"]
 
 Progress = Callable[[int, int], None]
 """progress(n_done, n_total), called as speeds are certified."""
@@ -41,7 +43,7 @@ PROCESS_MIN_SPEEDS_PER_WORKER = 8
 PROCESS_CHUNKS_PER_WORKER = 4
 """Contiguous chunks of speeds per worker (fewer round trips; progress still moves)."""
 
-_WORKER_SOLVE: Callable[[float], ModeSet] | None = None
+_WORKER_SOLVE: Callable[[float], Any] | None = None
 """The per-speed solve a forked worker inherits (set in the parent just before forking)."""
 
 
@@ -56,7 +58,56 @@ def sweep_modes(
     max_frequency_hz: float | None = None,
 ) -> list[ModeSet]:
     """The lowest ``n_modes`` certified modes at each speed [rad/s], or, with
-    ``max_frequency_hz``, every mode below that frequency.
+    ``max_frequency_hz``, every mode below that frequency: ``iter_sweep_modes`` as a list
+    (every speed's shapes alive at once; stream long sweeps of large models instead).
+
+    Raises
+    ------
+    ValueError for an unknown solver name; SolverError if no path of the chain certifies
+    some speed (the message names the speed and each path's reason).
+    """
+    with contextlib.closing(
+        iter_sweep_modes(
+            system,
+            spin_speeds_rad_s,
+            n_modes,
+            solver,
+            n_workers=n_workers,
+            progress=progress,
+            max_frequency_hz=max_frequency_hz,
+        )
+    ) as stream:
+        return list(stream)
+
+
+STREAM_WINDOW_BYTES = 64 * 2**20
+"""Mode shapes (bytes) a streamed sweep solves ahead of the speed it hands over: the speeds
+are submitted in chunks of at most half of it, and two chunks per worker are in flight."""
+
+FMAX_WINDOW_MIN_SPEEDS = 64
+"""Fewest speeds per window of a ``max_frequency_hz`` sweep (each window re-does the
+solver's once-per-sweep set-up for its passes with more modes)."""
+
+
+def iter_sweep_modes(
+    system: SpinningSystem,
+    spin_speeds_rad_s: Sequence[float],
+    n_modes: int,
+    solver: str = "auto",
+    *,
+    n_workers: int = 2,
+    progress: Progress | None = None,
+    max_frequency_hz: float | None = None,
+    finish: Callable[[ModeSet], ModeSet] | None = None,
+) -> Generator[ModeSet, None, None]:
+    """The certified ModeSet of each speed [rad/s], in the order of the speeds, as soon as it
+    and every speed before it are certified (eq. S.32).
+
+    The first applicable path of the chain is prepared once for the whole sweep; its workers
+    (forked processes or threads, as the path says) run ahead of the caller by at most
+    ``STREAM_WINDOW_BYTES`` of shapes, so that memory does not grow with the number of speeds
+    and the caller's post-processing of one speed overlaps the solving of the next. A speed
+    that path does not certify goes down the rest of the chain on its own.
 
     Parameters
     ----------
@@ -66,10 +117,14 @@ def sweep_modes(
         guess of how many that takes.
     solver : one of ``SOLVER_NAMES``: the chain of ``registry.CHAINS`` tried in order.
     n_workers : parallel workers, BLAS limited to one thread each.
-    progress : called as progress(n_done, n_total) as speeds are certified.
+    progress : called as progress(n_done, n_total) as speeds are handed over.
     max_frequency_hz : if given, each speed is solved again with twice the modes until its
         highest mode lies above this frequency [Hz] (or every mode of the model is found),
-        and the modes above it are dropped: no line starts or stops inside the band.
+        and the modes above it are dropped: no line starts or stops inside the band. The
+        speeds are then solved in windows of at least ``FMAX_WINDOW_MIN_SPEEDS``.
+    finish : applied to each speed's certified ModeSet where it was solved (in the worker),
+        e.g. the degenerate resolution of the caller's post-processing, so that it runs in
+        parallel; it gets a ModeSet no one else holds.
 
     Raises
     ------
@@ -80,7 +135,35 @@ def sweep_modes(
         raise ValueError(f"unknown solver {solver!r}; choose one of {SOLVER_NAMES}")
     speeds = [float(w) for w in spin_speeds_rad_s]
     if max_frequency_hz is None:
-        return _sweep_chain(system, speeds, n_modes, solver, n_workers, progress)
+        yield from _stream_chain(system, speeds, int(n_modes), solver, n_workers, progress, finish)
+        return
+    per_speed = _shape_bytes(system, n_modes)
+    size = max(FMAX_WINDOW_MIN_SPEEDS, STREAM_WINDOW_BYTES // per_speed)
+    for start in range(0, len(speeds), size):
+        window = speeds[start : start + size]
+        for j, modes in enumerate(
+            _fmax_sweep(system, window, n_modes, solver, n_workers, max_frequency_hz)
+        ):
+            if progress is not None:
+                progress(start + j + 1, len(speeds))
+            yield modes if finish is None else finish(modes)
+
+
+def _shape_bytes(system: SpinningSystem, n_modes: int) -> int:
+    """Bytes of one speed's complex mode shapes."""
+    return 16 * max(system.n_dofs, 1) * max(int(n_modes), 1)
+
+
+def _fmax_sweep(
+    system: SpinningSystem,
+    speeds: list[float],
+    n_modes: int,
+    solver: str,
+    n_workers: int,
+    max_frequency_hz: float,
+) -> list[ModeSet]:
+    """Every certified mode below ``max_frequency_hz`` [Hz] at each speed, by passes with
+    twice the modes for the speeds whose highest mode is still below it."""
     found: dict[int, ModeSet] = {}
     pending = list(range(len(speeds)))
     n = max(1, min(int(n_modes), system.n_dofs))
@@ -95,10 +178,132 @@ def sweep_modes(
                     complete_below_hz=max_frequency_hz if top > max_frequency_hz else math.inf,
                 )
         pending = [i for i in pending if i not in found]
-        if progress is not None:
-            progress(len(found), len(speeds))
         n = min(2 * n, system.n_dofs)
     return [found[i] for i in range(len(speeds))]
+
+
+def _stream_chain(
+    system: SpinningSystem,
+    speeds: list[float],
+    n_modes: int,
+    solver: str,
+    n_workers: int,
+    progress: Progress | None,
+    finish: Callable[[ModeSet], ModeSet] | None = None,
+) -> Iterator[ModeSet]:
+    """``iter_sweep_modes`` without a band: the first applicable path streams, the rest of
+    the chain takes each speed it does not certify (``_sweep_chain`` from the next entry)."""
+    request = Request(n_modes=n_modes)
+    first = _first_applicable(system, speeds, request, solver, n_workers)
+    if first is None:
+        for listed in _sweep_chain(system, speeds, n_modes, solver, n_workers, progress):
+            yield listed if finish is None else finish(listed)
+        return
+    position, path, state, before = first
+    name = path.name
+
+    def one(w: float) -> tuple[ModeSet | None, Verdict | str]:
+        found, verdict = _checked(path, state, system, request, w)
+        if finish is not None and found is not None and not isinstance(verdict, str):
+            if verdict.ok:
+                found = finish(found)
+        return found, verdict
+
+    solved = _solved_in_order(path, system, one, speeds, n_workers, _shape_bytes(system, n_modes))
+    for i, (modes, verdict) in enumerate(solved):
+        if modes is not None and not isinstance(verdict, str) and verdict.ok:
+            attempts = (*before, Attempt(name, True, "certified"))
+            yield replace(modes, attempts=attempts)
+        else:
+            reason = verdict if isinstance(verdict, str) else verdict.reason
+            attempt = Attempt(name, False, reason)
+            candidate = None
+            if modes is not None and not isinstance(verdict, str) and verdict.settle_by_agreement:
+                candidate = (name, modes)
+            (other,) = _sweep_chain(
+                system,
+                [speeds[i]],
+                n_modes,
+                solver,
+                1,
+                None,
+                start=position + 1,
+                seed=([*before, attempt], candidate),
+            )
+            yield other if finish is None else finish(other)
+        if progress is not None:
+            progress(i + 1, len(speeds))
+
+
+def _first_applicable(
+    system: SpinningSystem, speeds: list[float], request: Request, solver: str, n_workers: int
+) -> tuple[int, Solver, Any, list[Attempt]] | None:
+    """The first entry of the chain whose condition holds and whose path prepares for these
+    speeds: (position in the chain, path, its state, the attempts of the entries not
+    applicable before it); None if there is none."""
+    before: list[Attempt] = []
+    for position, (name, condition) in enumerate(registry.CHAINS[solver]):
+        if not condition(system, request, len(speeds)):
+            continue
+        path = registry.SOLVERS[name]
+        state = path.prepare(system, speeds, request, n_workers)
+        if isinstance(state, NotApplicable):
+            before.append(Attempt(name, False, f"not applicable: {state.reason}"))
+            continue
+        return position, path, state, before
+    return None
+
+
+def _solved_in_order(
+    path: Solver,
+    system: SpinningSystem,
+    one: Callable[[float], tuple[ModeSet | None, Verdict | str]],
+    speeds: list[float],
+    n_workers: int,
+    per_speed: int,
+) -> Iterator[tuple[ModeSet | None, Verdict | str]]:
+    """``one(w)`` of every speed, in order, solved as the path parallelises, at most
+    ``STREAM_WINDOW_BYTES`` of shapes (``per_speed`` bytes a speed) ahead of the caller."""
+    how = path.parallelism(system)
+    processes = how == "processes" and n_workers >= 2 and _fork_available()
+    processes = processes and len(speeds) >= PROCESS_MIN_SPEEDS_PER_WORKER * n_workers
+    threads = how == "threads" and n_workers >= 2 and len(speeds) > 1
+    if not (processes or threads):
+        # small cyclic blocks: multi-threaded BLAS only adds overhead on them
+        with blas_threads(1 if how == "processes" else None):
+            for w in speeds:
+                yield one(w)
+        return
+    by_count = math.ceil(len(speeds) / (PROCESS_CHUNKS_PER_WORKER * n_workers)) if processes else 1
+    chunk = max(1, min(by_count, STREAM_WINDOW_BYTES // (4 * n_workers * per_speed)))
+    chunks = [speeds[a : a + chunk] for a in range(0, len(speeds), chunk)]
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(blas_threads(1))
+        submit: Callable[[list[float]], Future[list[tuple[ModeSet | None, Verdict | str]]]]
+        if processes:
+            global _WORKER_SOLVE
+            _WORKER_SOLVE = one  # inherited by the workers forked next
+            stack.callback(_forget_worker_solve)
+            pool = stack.enter_context(worker_pool(n_workers))
+            submit = lambda c: pool.submit(_solve_in_worker, c)  # noqa: E731
+        else:
+            threads_pool = stack.enter_context(ThreadPoolExecutor(n_workers))
+            submit = lambda c: threads_pool.submit(lambda: [one(w) for w in c])  # noqa: E731
+        ahead = 2 * n_workers
+        pending = deque(submit(c) for c in chunks[:ahead])
+        queued = iter(chunks[ahead:])
+        while pending:
+            results = pending.popleft().result()
+            following = next(queued, None)
+            if following is not None:
+                pending.append(submit(following))
+            yield from results
+            del results
+
+
+def _forget_worker_solve() -> None:
+    global _WORKER_SOLVE
+    _WORKER_SOLVE = None
 
 
 def _sweep_chain(
@@ -108,12 +313,22 @@ def _sweep_chain(
     solver: str,
     n_workers: int,
     progress: Progress | None,
+    *,
+    start: int = 0,
+    seed: tuple[list[Attempt], tuple[str, ModeSet] | None] | None = None,
 ) -> list[ModeSet]:
-    """The lowest ``n_modes`` certified modes at each speed, along the chain of ``solver``."""
+    """The lowest ``n_modes`` certified modes at each speed, along the chain of ``solver``
+    from its entry ``start``; ``seed``: the attempts made already and the candidate awaiting
+    agreement (name, modes), the same for every speed (``_stream_chain`` passes one speed)."""
     request = Request(n_modes=int(n_modes))
     accepted: dict[int, ModeSet] = {}
     candidates: dict[int, tuple[str, ModeSet]] = {}  # passed all but the residual bound
     tried: dict[int, list[Attempt]] = {i: [] for i in range(len(speeds))}
+    if seed is not None:
+        for i in tried:
+            tried[i] = list(seed[0])
+            if seed[1] is not None:
+                candidates[i] = seed[1]
 
     def accept(i: int, path: str, modes: ModeSet, reason: str) -> None:
         tried[i].append(Attempt(path, True, reason))
@@ -122,7 +337,7 @@ def _sweep_chain(
         if progress is not None:
             progress(len(accepted), len(speeds))
 
-    for name, condition in registry.CHAINS[solver]:
+    for name, condition in registry.CHAINS[solver][start:]:
         pending = [i for i in range(len(speeds)) if i not in accepted]
         if not pending:
             break
@@ -242,7 +457,7 @@ def _sweep_processes(
     copying, solve contiguous chunks of speeds and return pickled ModeSets.
     """
     global _WORKER_SOLVE
-    _WORKER_SOLVE = one  # type: ignore[assignment]
+    _WORKER_SOLVE = one
     n_chunks = min(len(pending), PROCESS_CHUNKS_PER_WORKER * n_workers)
     bounds = np.linspace(0, len(pending), n_chunks + 1).round().astype(int)
     chunks = [pending[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
