@@ -8,8 +8,9 @@ names below. Code never uses magic offsets: it asks the map.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import overload
 
 import numpy as np
 from numpy.typing import NDArray
@@ -120,12 +121,12 @@ class GlobalDofIndex:
     representative one per coordinate, answers.
     """
 
-    refs: tuple[DofRef, ...]
+    refs: Sequence[DofRef]
     """The representative substructure DOF of each global coordinate."""
     _lookup: dict[tuple[str, int, str], int]
 
     @classmethod
-    def build(cls, refs: tuple[DofRef, ...], every_dof: list[tuple[DofRef, int]]) -> GlobalDofIndex:
+    def build(cls, refs: Sequence[DofRef], every_dof: list[tuple[DofRef, int]]) -> GlobalDofIndex:
         """From the representatives and (substructure DOF, global coordinate) pairs."""
         lookup = {(r.part, r.node, r.kind): j for r, j in every_dof}
         return cls(refs, lookup)
@@ -151,3 +152,47 @@ class GlobalDofIndex:
             ],
             dtype=np.int64,
         )
+
+
+class DofSequence(Sequence[DofRef]):
+    """The representative substructure DOF of each global coordinate, named on demand.
+
+    Holds, for coordinate j, the index ``stacked[j]`` of its representative in the stacked
+    substructure DOFs x = [x_1; x_2; ...] (docs/theory.md, eq. Y.1); the ``DofRef`` is made
+    when asked for, so that a model of 10^5 coordinates does not build 10^5 of them.
+    """
+
+    def __init__(
+        self, maps: tuple[DofMap, ...], offsets: NDArray[np.int64], stacked: NDArray[np.int64]
+    ) -> None:
+        self._maps = maps
+        self._offsets = np.asarray(offsets, dtype=np.int64)
+        self._stacked = np.asarray(stacked, dtype=np.int64)
+
+    def __len__(self) -> int:
+        return len(self._stacked)
+
+    def _ref(self, stacked: int) -> DofRef:
+        part = int(np.searchsorted(self._offsets, stacked, side="right") - 1)
+        return self._maps[part].ref(stacked - int(self._offsets[part]))
+
+    @overload
+    def __getitem__(self, index: int) -> DofRef: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> tuple[DofRef, ...]: ...
+
+    def __getitem__(self, index: int | slice) -> DofRef | tuple[DofRef, ...]:
+        if isinstance(index, slice):
+            return tuple(self._ref(int(i)) for i in self._stacked[index])
+        return self._ref(int(self._stacked[index]))
+
+    def __iter__(self) -> Iterator[DofRef]:
+        parts = np.searchsorted(self._offsets, self._stacked, side="right") - 1
+        for part, i in zip(
+            parts.tolist(), (self._stacked - self._offsets[parts]).tolist(), strict=True
+        ):
+            yield self._maps[part].ref(i)
+
+    def __repr__(self) -> str:
+        return f"DofSequence({len(self)} coordinates)"

@@ -14,8 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
+from numpy.typing import NDArray
+from scipy.sparse.csgraph import connected_components
 
-from spindyn.dofs import INTERFACE_KINDS, DofRef
+from spindyn.dofs import INTERFACE_KINDS, DofRef, DofSequence
 from spindyn.errors import ModelError
 from spindyn.pencil import SpeedTerm
 from spindyn.substructures.base import Substructure
@@ -69,59 +71,26 @@ def synthesize(
     if len(set(names)) != len(names):
         dup = sorted({n for n in names if names.count(n) > 1})
         raise ModelError(f"part names must be unique; repeated: {dup}")
-    by_name = dict(zip(names, substructures, strict=True))
     offsets = np.cumsum([0] + [s.n_dofs for s in substructures])
-    n_local = int(offsets[-1])
-
-    def local_index(ref: DofRef) -> int:
-        if ref.part not in by_name:
-            raise ModelError(f"{ref}: no part named {ref.part!r} (parts: {names})")
-        return int(offsets[names.index(ref.part)]) + by_name[ref.part].dofs.index(
-            ref.node, ref.kind
-        )
-
-    parent = np.arange(n_local)
-
-    def find(i: int) -> int:
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = int(parent[i])
-        return i
-
-    for tie in ties:
-        ra, rb = find(local_index(tie.a)), find(local_index(tie.b))
-        if ra != rb:
-            parent[max(ra, rb)] = min(ra, rb)
-
-    fixed_roots = set()
-    for ref in fixed:
-        if ignore_missing_fixed and (
-            ref.part not in by_name or (ref.node, ref.kind) not in by_name[ref.part].dofs
-        ):
-            continue
-        fixed_roots.add(find(local_index(ref)))
-
-    roots = np.array([find(i) for i in range(n_local)])
-    free_roots = [r for r in dict.fromkeys(roots.tolist()) if r not in fixed_roots]
-    column_of_root = {r: j for j, r in enumerate(free_roots)}
-    rows = np.array([i for i in range(n_local) if roots[i] in column_of_root], dtype=np.int64)
-    cols = np.array([column_of_root[roots[i]] for i in rows], dtype=np.int64)
-    transformation = sp.csr_matrix(
-        (np.ones(len(rows)), (rows, cols)), shape=(n_local, len(free_roots))
+    locate = _DofLocator(substructures, offsets)
+    pairs = np.array([(locate(t.a), locate(t.b)) for t in ties], dtype=np.int64).reshape(-1, 2)
+    fixed_local = np.array(
+        [locate(r) for r in fixed if not (ignore_missing_fixed and not locate.has(r))],
+        dtype=np.int64,
     )
+    transformation = compatibility_transformation(int(offsets[-1]), pairs, fixed_local)
+    representatives = np.flatnonzero(np.diff(transformation.indptr))[
+        np.unique(transformation.indices, return_index=True)[1]
+    ]
+
+    reduce_blocks = Congruence(transformation, [s.n_dofs for s in substructures])
 
     def reduce(field_name: str) -> sp.csr_matrix:
-        stacked = sp.block_diag([getattr(s, field_name) for s in substructures], format="csr")
-        return (transformation.T @ stacked @ transformation).tocsr()
+        return reduce_blocks([getattr(s, field_name) for s in substructures])
 
     def reduce_term(offset: int, term: SpeedTerm) -> SpeedTerm:
-        rows = transformation[offset : offset + term.matrix.shape[0]]
-        return SpeedTerm(sp.csr_matrix(rows.T @ term.matrix @ rows), term.role, term.coefficient)
-
-    def ref_of(local: int) -> DofRef:
-        part = int(np.searchsorted(offsets, local, side="right") - 1)
-        sub = substructures[part]
-        return sub.dofs.ref(local - int(offsets[part]))
+        rows = transformation[offset : offset + term.matrix.shape[0]].tocsr()
+        return SpeedTerm(congruence(rows, [term.matrix]), term.role, term.coefficient)
 
     return SpinningSystem(
         mass=reduce("mass"),
@@ -137,5 +106,266 @@ def synthesize(
         transformation=transformation,
         substructures=tuple(substructures),
         offsets=tuple(int(o) for o in offsets[:-1]),
-        dofs=tuple(ref_of(int(r)) for r in free_roots),
+        dofs=DofSequence(tuple(s.dofs for s in substructures), offsets, representatives),
     )
+
+
+class _DofLocator:
+    """Index in the stacked x = [x_1; x_2; ...] of a named substructure DOF (eq. Y.1)."""
+
+    def __init__(self, substructures: Sequence[Substructure], offsets: NDArray[np.int64]):
+        self._names = [s.name for s in substructures]
+        self._parts = {s.name: (s, int(o)) for s, o in zip(substructures, offsets, strict=False)}
+
+    def has(self, ref: DofRef) -> bool:
+        return ref.part in self._parts and (ref.node, ref.kind) in self._parts[ref.part][0].dofs
+
+    def __call__(self, ref: DofRef) -> int:
+        if ref.part not in self._parts:
+            raise ModelError(f"{ref}: no part named {ref.part!r} (parts: {self._names})")
+        sub, offset = self._parts[ref.part]
+        return offset + sub.dofs.index(ref.node, ref.kind)
+
+
+def compatibility_transformation(
+    n_local: int, ties: NDArray[np.int64], fixed: NDArray[np.int64]
+) -> sp.csr_matrix:
+    """T of x = T q (eq. Y.1) from tied pairs (k, 2) and fixed DOFs of the stacked x.
+
+    The classes of DOFs joined by ties are the connected components of the tie graph; each
+    class is represented by its lowest DOF, a class with a fixed DOF is removed, and the
+    remaining classes in order of their representative are the columns of T (ones in the rows
+    of the members).
+    """
+    representative = np.arange(n_local)
+    if len(ties):
+        tied, pair = np.unique(ties, return_inverse=True)
+        pair = pair.reshape(-1, 2)
+        graph = sp.coo_matrix(
+            (np.ones(len(pair)), (pair[:, 0], pair[:, 1])), shape=(len(tied), len(tied))
+        )
+        n_classes, label = connected_components(graph, directed=False)
+        lowest = np.full(n_classes, n_local)
+        np.minimum.at(lowest, label, tied)  # ``tied`` is ascending: lowest member per class
+        representative[tied] = lowest[label]
+    removed = np.zeros(n_local, dtype=bool)
+    removed[representative[fixed]] = True
+    free = ~removed[representative]
+    is_column = free & (representative == np.arange(n_local))
+    column_of = np.cumsum(is_column) - 1
+    index_dtype = np.int32 if n_local < 2**31 else np.int64
+    return sp.csr_matrix(
+        (
+            np.ones(int(free.sum())),
+            column_of[representative[free]].astype(index_dtype),
+            np.concatenate([[0], np.cumsum(free)]).astype(index_dtype),
+        ),
+        shape=(n_local, int(is_column.sum())),
+    )
+
+
+def congruence(transformation: sp.spmatrix, blocks: Sequence[sp.spmatrix]) -> sp.csr_matrix:
+    """T^T blockdiag(A_1, A_2, ...) T (eq. Y.2), exact for any T (see ``Congruence``)."""
+    return Congruence(transformation, [b.shape[0] for b in blocks])(blocks)
+
+
+class Congruence:
+    """A -> T^T blockdiag(A_1, A_2, ...) T (eq. Y.2) for one T and block sizes, prepared once
+    for the five matrices of a synthesis.
+
+    When every row of T has at most one entry (x_i = t_i q_j: ties, fixed DOFs, scaled
+    attachments), the product is a move of entries: entry (i, k) of A_s goes to
+    (j(i), j(k)) times t_i t_k. A row of A_s whose DOF is alone in its coordinate (and whose
+    part has no two DOFs in one coordinate) is, remapped, that coordinate's row: those rows
+    are moved as they are, in order (``_Move``); the rows of shared coordinates are summed
+    and inserted between them. Otherwise the two sparse products are formed.
+    """
+
+    def __init__(self, transformation: sp.spmatrix, sizes: Sequence[int]) -> None:
+        t = sp.csr_matrix(transformation, copy=True)
+        t.sum_duplicates()
+        self.transformation = t
+        self.n = int(t.shape[1])
+        self.general = bool(np.any(np.diff(t.indptr) > 1))
+        if self.general:
+            return
+        has = np.diff(t.indptr) > 0
+        self.coordinate = np.full(t.shape[0], -1, dtype=t.indices.dtype)
+        self.coordinate[has] = t.indices
+        self.coefficient = np.zeros(t.shape[0])
+        self.coefficient[has] = t.data
+        self.unit = bool(np.all(t.data == 1.0))
+        members = np.bincount(t.indices, minlength=self.n)
+        alone = has & (members[np.maximum(self.coordinate, 0)] == 1)
+        offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        self.moves = [
+            _Move.plan(self, int(lo), int(hi), alone[lo:hi])
+            for lo, hi in zip(offsets[:-1], offsets[1:], strict=True)
+        ]
+        own = np.concatenate([m.lo + m.own for m in self.moves] + [np.zeros(0, dtype=np.int64)])
+        # moved rows keep their order: their coordinates must increase along x
+        self.ordered = bool(np.all(np.diff(self.coordinate[own]) > 0))
+        self.own_coordinates = self.coordinate[own]
+
+    def __call__(self, blocks: Sequence[sp.spmatrix]) -> sp.csr_matrix:
+        n = self.n
+        if all(b.nnz == 0 for b in blocks):
+            return sp.csr_matrix((n, n))
+        blocks = [_canonical_block(b) for b in blocks]
+        if self.general:
+            t = self.transformation
+            return sp.csr_matrix(t.T @ sp.block_diag(blocks, format="csr") @ t)
+        if not self.ordered:
+            return self._summed(blocks, [np.arange(m.size) for m in self.moves])
+        moved = [m(self, b) for m, b in zip(self.moves, blocks, strict=True)]
+        count = np.zeros(n, dtype=np.int64)
+        count[self.own_coordinates] = np.concatenate([k for _, _, k in moved] + [count[:0]])
+        cols = np.concatenate([c for c, _, _ in moved])
+        vals = np.concatenate([v for _, v, _ in moved])
+        start = np.concatenate([[0], np.cumsum(count)])
+        summed = self._summed(blocks, [m.shared for m in self.moves])
+        return _merged(cols, vals, start, summed)
+
+    def _summed(self, blocks: Sequence[sp.csr_matrix], rows: Sequence[NDArray]) -> sp.csr_matrix:
+        """Rows ``rows[s]`` of every block moved to their coordinates and summed: t_i A_ik t_k
+        into (j(i), j(k)) (eq. Y.2)."""
+        r, c, v = [np.zeros(0, dtype=np.int64)], [np.zeros(0, dtype=np.int64)], [np.zeros(0)]
+        for move, block, picked in zip(self.moves, blocks, rows, strict=True):
+            if not len(picked):
+                continue
+            part = block[picked].tocoo()
+            i, k = move.lo + picked[part.row], move.lo + part.col
+            keep = (self.coordinate[i] >= 0) & (self.coordinate[k] >= 0)
+            i, k = i[keep], k[keep]
+            r.append(self.coordinate[i])
+            c.append(self.coordinate[k])
+            v.append(part.data[keep] * self.coefficient[i] * self.coefficient[k])
+        n = self.n
+        out = sp.coo_matrix(
+            (np.concatenate(v), (np.concatenate(r), np.concatenate(c))), shape=(n, n)
+        ).tocsr()
+        out.sum_duplicates()
+        out.eliminate_zeros()
+        return out
+
+
+@dataclass(frozen=True)
+class _Move:
+    """The rows of one block A_s that are moved as they are (``own``, local indices) and those
+    of shared coordinates (``shared``); ``head``: entries in local columns below it may be out
+    of coordinate order in a row, those from it on are in order and after them."""
+
+    lo: int
+    size: int
+    own: NDArray[np.int64]
+    shared: NDArray[np.int64]
+    head: int
+    drops: bool
+    """Some of the block's columns are fixed DOFs."""
+
+    @classmethod
+    def plan(cls, whole: Congruence, lo: int, hi: int, alone: NDArray[np.bool_]) -> _Move:
+        coordinate = whole.coordinate[lo:hi]
+        free = coordinate >= 0
+        order = coordinate[free]
+        if len(np.unique(order)) < len(order):
+            alone = np.zeros_like(alone)  # two of its DOFs share a coordinate
+        return cls(
+            lo=lo,
+            size=hi - lo,
+            own=np.flatnonzero(alone),
+            shared=np.flatnonzero(~alone & free),
+            head=_ordered_from(coordinate),
+            drops=not bool(free.all()),
+        )
+
+    def __call__(self, whole: Congruence, block: sp.csr_matrix):
+        """Coordinates (columns), values and per-row counts of the moved rows, in order."""
+        if not len(self.own):
+            return np.zeros(0, dtype=whole.coordinate.dtype), np.zeros(0), np.zeros(0, np.int64)
+        own = self.own
+        if own[-1] - own[0] + 1 == len(own):  # a range of rows: no copy of the pattern
+            lo, hi = block.indptr[own[0]], block.indptr[own[-1] + 1]
+            local, vals, indptr = block.indices[lo:hi], block.data[lo:hi], block.indptr[own[0] :]
+            indptr = indptr[: len(own) + 1] - lo
+        else:
+            rows = block[own]
+            local, vals, indptr = rows.indices, rows.data, rows.indptr
+        coordinate = whole.coordinate[self.lo : self.lo + self.size]
+        cols = coordinate[local]
+        if not whole.unit:
+            t = whole.coefficient[self.lo : self.lo + self.size]
+            vals = vals * np.repeat(t[own], np.diff(indptr)) * t[local]
+        if self.drops:
+            keep = cols >= 0
+            indptr = np.concatenate([[0], np.cumsum(keep)])[indptr]
+            local, cols, vals = local[keep], cols[keep], vals[keep]
+        if self.head:
+            cols, vals = _sort_heads(cols, vals, indptr, local < self.head, whole.n)
+        return cols, vals, np.diff(indptr)
+
+
+def _ordered_from(coordinate: NDArray[np.int64]) -> int:
+    """The first local column h such that the free columns from h on have increasing
+    coordinates, all above those of the free columns before h (0: the block's columns are in
+    coordinate order)."""
+    position = np.flatnonzero(coordinate >= 0)
+    order = coordinate[position]
+    if len(order) < 2:
+        return 0
+    breaks = np.flatnonzero(np.diff(order) <= 0)
+    if not len(breaks):
+        return 0
+    first = int(breaks[-1]) + 1
+    top = order[:first].max()
+    first += int(np.searchsorted(order[first:], top, side="right"))
+    return int(position[first]) if first < len(position) else len(coordinate)
+
+
+def _sort_heads(cols, vals, indptr, head, n: int):
+    """Sort each row's leading entries (``head``, the first of every row) by coordinate."""
+    where = np.flatnonzero(head)
+    if not len(where):
+        return cols, vals
+    per_row = np.diff(np.concatenate([[0], np.cumsum(head)])[indptr])
+    heads = sp.csr_matrix(
+        (vals[where], cols[where], np.concatenate([[0], np.cumsum(per_row)])),
+        shape=(len(per_row), n),
+    )
+    heads.has_sorted_indices = False
+    heads.sort_indices()
+    cols, vals = cols.copy(), vals.copy()
+    cols[where], vals[where] = heads.indices, heads.data
+    return cols, vals
+
+
+def _merged(cols, vals, start, summed: sp.csr_matrix) -> sp.csr_matrix:
+    """The moved rows (row j at ``start[j]:start[j + 1]``) with the summed rows inserted:
+    the system matrix, exact zeros removed (as a sparse product leaves them)."""
+    n = summed.shape[0]
+    if summed.nnz:
+        rows = np.flatnonzero(np.diff(summed.indptr))  # the shared coordinates: few
+        cols = _interleaved(cols, summed.indices.astype(cols.dtype), start[rows], summed, rows)
+        vals = _interleaved(vals, summed.data, start[rows], summed, rows)
+        start = start + summed.indptr
+    out = sp.csr_matrix((vals, cols, start), shape=(n, n))
+    out.eliminate_zeros()
+    return out
+
+
+def _interleaved(moved: NDArray, inserted: NDArray, at: NDArray, summed: sp.csr_matrix, rows):
+    """``moved`` with row ``rows[r]`` of ``summed`` (its part of ``inserted``) put at ``at[r]``."""
+    pieces = np.split(moved, at)
+    extra = np.split(inserted, summed.indptr[rows[1:]])
+    out = [pieces[0]]
+    for piece, row in zip(pieces[1:], extra, strict=True):
+        out += [row, piece]
+    return np.concatenate(out)
+
+
+def _canonical_block(block: sp.spmatrix) -> sp.csr_matrix:
+    out = sp.csr_matrix(block)
+    if not out.has_canonical_format:
+        out = out.copy()
+        out.sum_duplicates()
+    return out

@@ -3,6 +3,7 @@ the way back from the global coordinates q to every part."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -27,7 +28,7 @@ class SpinningSystem(ParametricPencil):
     transformation: sp.csr_matrix
     substructures: tuple[Substructure, ...]
     offsets: tuple[int, ...]
-    dofs: tuple[DofRef, ...]
+    dofs: Sequence[DofRef]
     """A representative substructure DOF for each global coordinate."""
 
     @cached_property
@@ -43,6 +44,28 @@ class SpinningSystem(ParametricPencil):
                 for r, c in zip(t.row[rows], t.col[rows], strict=True)
             ]
         return GlobalDofIndex.build(self.dofs, every)
+
+    @cached_property
+    def dof_coordinates(self) -> NDArray[np.int64]:
+        """For every stacked substructure DOF x_i (eq. Y.1) the coordinate j with x_i = q_j
+        (row i of T is e_j^T, a tie or a free DOF), -1 if x_i is fixed or a combination."""
+        t = self.transformation.tocsr()
+        single = np.diff(t.indptr) == 1
+        out = np.full(t.shape[0], -1, dtype=np.int64)
+        first = t.indptr[:-1][single]
+        unit = t.data[first] == 1.0
+        out[np.flatnonzero(single)[unit]] = t.indices[first[unit]]
+        return out
+
+    def coordinate(self, part: str, node: int, kind: str) -> int:
+        """The coordinate of ``part[node].kind`` (``dof_coordinates``); -1 if that DOF is fixed
+        or does not exist."""
+        for sub, off in zip(self.substructures, self.offsets, strict=True):
+            if sub.name == part:
+                if (node, kind) not in sub.dofs:
+                    return -1
+                return int(self.dof_coordinates[off + sub.dofs.index(node, kind)])
+        return -1
 
     def part(self, name: str) -> tuple[Substructure, slice]:
         """The substructure called ``name`` and its rows in x = T q."""
