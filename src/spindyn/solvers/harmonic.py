@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from scipy.sparse.csgraph import connected_components
 
 from spindyn.dofs import RIGID_NODE, THETA_X, THETA_Y, U, V
-from spindyn.pencil import is_symmetric
+from spindyn.pencil import SYMMETRY_TOLERANCE, is_symmetric
 from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.cyclic_whirl import WhirlHalf, whirl_half
 from spindyn.solvers.sparse import (
@@ -210,24 +210,36 @@ def real_fourier_matrix(n: int) -> tuple[NDArray[np.float64], NDArray[np.int64]]
 
 def _cyclic_disks(system: SpinningSystem) -> list[CyclicDisk]:
     """Disks whose elastic coordinates are complete (ring, kind) groups of n_theta columns."""
-    index = system.dof_index
     disks = []
-    for sub in system.substructures:
+    for sub, offset in zip(system.substructures, system.offsets, strict=True):
         if not isinstance(sub, DiskSubstructure):
             continue
         n = int(sub.mesh.n_circumferential)
-        groups: dict[tuple[int, str], list[int]] = {}
-        for node, kind in zip(sub.dofs.nodes, sub.dofs.kinds, strict=True):
-            if node != RIGID_NODE:
-                groups.setdefault((node // n, kind), [-1] * n)[node % n] = index.of(
-                    sub.name, node, kind
-                )
-        coords = np.array(list(groups.values()), dtype=np.int64).reshape(-1, n)
+        coords = _sector_groups(sub, system.dof_coordinates[offset : offset + sub.n_dofs], n)
         if coords.size == 0 or np.any(coords < 0):
             continue  # some elastic DOF is tied or fixed: not a free cyclic disk
         fourier, harmonics = real_fourier_matrix(n)
         disks.append(CyclicDisk(sub.name, coords, fourier, harmonics))
     return disks
+
+
+def _sector_groups(
+    sub: DiskSubstructure, coordinate: NDArray[np.int64], n: int
+) -> NDArray[np.int64]:
+    """(n_groups, n) coordinates of a disk's elastic DOFs by group (ring, kind), groups in
+    order of first appearance, column j = node mod n (eq. S.15); -1 where a DOF is missing."""
+    nodes = np.asarray(sub.dofs.nodes, dtype=np.int64)
+    elastic = np.flatnonzero(nodes != RIGID_NODE)
+    if not len(elastic):
+        return np.zeros((0, n), dtype=np.int64)
+    kinds, kind = np.unique(np.asarray(sub.dofs.kinds)[elastic], return_inverse=True)
+    key = (nodes[elastic] // n) * len(kinds) + kind
+    _, first, group = np.unique(key, return_index=True, return_inverse=True)
+    rank = np.empty(len(first), dtype=np.int64)
+    rank[np.argsort(first, kind="stable")] = np.arange(len(first))
+    coords = np.full((len(first), n), -1, dtype=np.int64)
+    coords[rank[group], nodes[elastic] % n] = coordinate[elastic]
+    return coords
 
 
 def _row_scale(mat: sp.csr_matrix, disks: list[CyclicDisk]) -> NDArray[np.float64]:
@@ -239,48 +251,99 @@ def _row_scale(mat: sp.csr_matrix, disks: list[CyclicDisk]) -> NDArray[np.float6
     return np.where(scale > 0, scale, 1.0)
 
 
-def _circulant_part(block: sp.coo_matrix, disk: CyclicDisk, scale: NDArray[np.float64]):
-    """Transformed block-circulant part of a disk-disk block, and the scaled Frobenius norm
-    of what is not circulant (eqs. S.15, S.17). Rows/cols are local l = g n + j."""
-    n = disk.fourier.shape[0]
-    n_groups = disk.coordinates.shape[0]
-    g_r, j_r = np.divmod(block.row, n)
-    g_c, j_c = np.divmod(block.col, n)
-    shift = (j_c - j_r) % n
-    key = (g_r * n_groups + g_c) * n + shift
-    keys, inverse, counts = np.unique(key, return_inverse=True, return_counts=True)
-    mean = np.bincount(inverse, weights=block.data) / n
-    # non-circulant remainder, scaled by the row maxima (uniform over a group's columns)
-    res = block.data - mean[inverse]
-    error2 = np.sum(res**2 / (scale[block.row] * scale[block.col]))
-    pair, d = np.divmod(keys, n)
-    gr_k, gc_k = np.divmod(pair, n_groups)
-    group_scale = scale.reshape(n_groups, n).max(axis=1)
-    error2 += np.sum((n - counts) * mean**2 / (group_scale[gr_k] * group_scale[gc_k]))
-    # alpha_k + i beta_k = sum_d c_d exp(i k phi_d) for each group pair (eq. S.17)
-    pairs, pair_of = np.unique(pair, return_inverse=True)
-    k_all = np.arange(n // 2 + 1)
-    angle = 2.0 * np.pi * np.outer(d, k_all) / n
-    alpha = np.zeros((len(pairs), len(k_all)))
-    beta = np.zeros((len(pairs), len(k_all)))
-    np.add.at(alpha, pair_of, mean[:, None] * np.cos(angle))
-    np.add.at(beta, pair_of, mean[:, None] * np.sin(angle))
-    pg_r, pg_c = np.divmod(pairs, n_groups)
-    coords = disk.coordinates
-    rows, cols, vals = [coords[pg_r, 0]], [coords[pg_c, 0]], [alpha[:, 0]]
-    k_mid = np.arange(1, (n + 1) // 2)
-    if len(k_mid):
-        pc, ps = 2 * k_mid - 1, 2 * k_mid
-        a, b = alpha[:, k_mid], beta[:, k_mid]
-        for p_row, p_col, v in ((pc, pc, a), (ps, pc, -b), (pc, ps, b), (ps, ps, a)):
-            rows.append(coords[pg_r][:, p_row].ravel())
-            cols.append(coords[pg_c][:, p_col].ravel())
-            vals.append(v.ravel())
-    if n % 2 == 0:
-        rows.append(coords[pg_r, n - 1])
-        cols.append(coords[pg_c, n - 1])
-        vals.append(alpha[:, n // 2])
-    return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals), float(error2)
+@dataclass(frozen=True)
+class _Circulant:
+    """The circulant part of one disk-disk block (eqs. S.15, S.17): for each coupled group
+    pair (row group, column group) the coefficients alpha_k + i beta_k, k = 0 ... n/2, and
+    the scaled squared Frobenius norm of what is not circulant."""
+
+    row_group: NDArray[np.int64]
+    col_group: NDArray[np.int64]
+    alpha: NDArray[np.float64]
+    beta: NDArray[np.float64]
+    error2: float
+
+    @classmethod
+    def of(cls, block: sp.coo_matrix, n: int, n_groups: int, scale: NDArray[np.float64]):
+        """From the block in local indices l = g n + j and the row maxima (uniform over a
+        group's columns)."""
+        group = np.repeat(np.arange(n_groups, dtype=block.row.dtype), n)
+        column = np.tile(np.arange(n, dtype=block.row.dtype), n_groups)
+        shift = column[block.col] - column[block.row]
+        shift = np.where(shift < 0, shift + n, shift)
+        pair_id, present = _compact(group[block.row] * n_groups + group[block.col], n_groups**2)
+        keys, inverse, counts = _classes(pair_id * n + shift, len(present) * n)
+        mean = np.bincount(inverse, weights=block.data) / n
+        # non-circulant remainder, scaled by the row maxima (uniform over a group's columns)
+        res = block.data - mean[inverse]
+        error2 = np.sum(res**2 / (scale[block.row] * scale[block.col]))
+        pair_id_k, d = np.divmod(keys, n)
+        pair = present[pair_id_k]  # ascending with keys: the keys (pair, d) in order
+        gr_k, gc_k = np.divmod(pair, n_groups)
+        group_scale = scale.reshape(n_groups, n).max(axis=1)
+        error2 += np.sum((n - counts) * mean**2 / (group_scale[gr_k] * group_scale[gc_k]))
+        # alpha_k + i beta_k = sum_d c_d exp(i k phi_d) for each group pair (eq. S.17)
+        first = np.flatnonzero(np.diff(pair, prepend=-1))  # the keys of a pair form a run
+        k_all = np.arange(n // 2 + 1)
+        angle = 2.0 * np.pi * np.outer(d, k_all) / n
+        alpha = _run_sums(mean[:, None] * np.cos(angle), first)
+        beta = _run_sums(mean[:, None] * np.sin(angle), first)
+        pg_r, pg_c = np.divmod(pair[first], n_groups)
+        return cls(pg_r, pg_c, alpha, beta, float(error2))
+
+    def entries(self, coords: NDArray[np.int64]):
+        """Rows, columns (in y) and values of the transformed block of the disk whose groups
+        have coordinates ``coords`` (n_groups, n) (eq. S.17)."""
+        n = coords.shape[1]
+        pg_r, pg_c, alpha, beta = self.row_group, self.col_group, self.alpha, self.beta
+        rows, cols, vals = [coords[pg_r, 0]], [coords[pg_c, 0]], [alpha[:, 0]]
+        k_mid = np.arange(1, (n + 1) // 2)
+        if len(k_mid):
+            pc, ps = 2 * k_mid - 1, 2 * k_mid
+            a, b = alpha[:, k_mid].ravel(), beta[:, k_mid].ravel()
+            row_c, row_s = coords[pg_r][:, pc].ravel(), coords[pg_r][:, ps].ravel()
+            col_c, col_s = coords[pg_c][:, pc].ravel(), coords[pg_c][:, ps].ravel()
+            rows += [row_c, row_s, row_c, row_s]
+            cols += [col_c, col_c, col_s, col_s]
+            vals += [a, -b, b, a]
+        if n % 2 == 0:
+            rows.append(coords[pg_r, n - 1])
+            cols.append(coords[pg_c, n - 1])
+            vals.append(alpha[:, n // 2])
+        return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+
+
+def _compact(values: NDArray[np.int64], bound: int) -> tuple[NDArray[np.int64], NDArray]:
+    """Ids 0 ... m-1 of the values 0 <= v < bound in ascending order of value, and the m
+    values present."""
+    present = np.flatnonzero(np.bincount(values, minlength=bound))
+    table = np.zeros(bound, dtype=values.dtype)
+    table[present] = np.arange(len(present), dtype=values.dtype)
+    return table[values], present
+
+
+def _classes(key: NDArray[np.int64], bound: int):
+    """``np.unique(key, return_inverse=True, return_counts=True)`` for 0 <= key < bound, by
+    counting when the bound is small against the number of keys (no sort)."""
+    if bound > 8 * len(key) + 1024:
+        return np.unique(key, return_inverse=True, return_counts=True)
+    counts = np.bincount(key, minlength=bound)
+    keys = np.flatnonzero(counts)
+    position = np.zeros(bound, dtype=np.int64)
+    position[keys] = np.arange(len(keys))
+    return keys, position[key], counts[keys]
+
+
+def _run_sums(values: NDArray[np.float64], first: NDArray[np.int64]) -> NDArray[np.float64]:
+    """Sums of the runs of rows of ``values`` starting at ``first``, added in row order (as
+    ``np.add.at`` does); a loop over the position in a run, runs being short (a group pair
+    has one row per circulant shift d it couples)."""
+    length = np.diff(np.append(first, len(values)))
+    out = values[first].copy()
+    for r in range(1, int(length.max(initial=1))):
+        more = length > r
+        out[more] += values[first[more] + r]
+    return out
 
 
 def _transform(
@@ -295,29 +358,38 @@ def _transform(
     for disk in disks:
         cyclic[disk.coordinates.ravel()] = True
     other = np.flatnonzero(~cyclic)
-    sub = mat[other][:, other].tocoo()
+    other_rows = mat[other]
+    sub = other_rows[:, other].tocoo()
     rows, cols, vals = [other[sub.row]], [other[sub.col]], [sub.data]
     error2 = 0.0
+    done: list[tuple[sp.coo_matrix, NDArray[np.float64], _Circulant]] = []
     for disk in disks:
         local = disk.coordinates.ravel()
         n_groups, n_theta = disk.coordinates.shape
         fourier = disk.fourier
+        disk_rows = mat[local]
         # disk rows x other columns, and other rows x disk columns: transform explicitly
-        right = mat[local][:, other].tocsc()
+        right = disk_rows[:, other].tocsc()
         nz = np.flatnonzero(np.diff(right.indptr))
         dense = right[:, nz].toarray().reshape(n_groups, n_theta, len(nz))
         out = np.einsum("pj,gjc->gpc", fourier, dense)
         rows.append(np.repeat(disk.coordinates.ravel(), len(nz)))
         cols.append(np.tile(other[nz], local.size))
         vals.append(out.ravel())
-        left = mat[other][:, local].tocsr()
+        left = other_rows[:, local].tocsr()
         nz = np.flatnonzero(np.diff(left.indptr))
         dense = left[nz].toarray().reshape(len(nz), n_groups, n_theta)
         out = np.einsum("pj,cgj->cgp", fourier, dense)
         rows.append(np.repeat(other[nz], local.size))
         cols.append(np.tile(disk.coordinates.ravel(), len(nz)))
         vals.append(out.ravel())
-        r, c, v, e2 = _circulant_part(mat[local][:, local].tocoo(), disk, scale[local])
+        block = disk_rows[:, local].tocoo()
+        part = _known(done, block, scale[local])  # identical disks: computed once
+        if part is None:
+            part = _Circulant.of(block, n_theta, n_groups, scale[local])
+            done.append((block, scale[local], part))
+        r, c, v = part.entries(disk.coordinates)
+        e2 = part.error2
         rows.append(r)
         cols.append(c)
         vals.append(v)
@@ -326,36 +398,68 @@ def _transform(
         (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
     ).tocsr()
     full.sum_duplicates()
-    coo = full.tocoo()
-    row_scale = scale
-    small = np.abs(coo.data) <= DROP_TOLERANCE * np.sqrt(row_scale[coo.row] * row_scale[coo.col])
-    error2 += float(
-        np.sum(coo.data[small] ** 2 / (row_scale[coo.row[small]] * row_scale[coo.col[small]]))
-    )
+    row = np.repeat(np.arange(n), np.diff(full.indptr))
+    col, data = full.indices, full.data
+    small = np.abs(data) <= DROP_TOLERANCE * np.sqrt(scale[row] * scale[col])
+    error2 += float(np.sum(data[small] ** 2 / (scale[row[small]] * scale[col[small]])))
     keep = ~small
-    kept = sp.csr_matrix((coo.data[keep], (coo.row[keep], coo.col[keep])), shape=(n, n))
+    indptr = np.concatenate([[0], np.cumsum(keep)])[full.indptr]
+    kept = sp.csr_matrix((data[keep], col[keep], indptr), shape=(n, n))
     return kept, float(np.sqrt(error2))
+
+
+def _known(done, block: sp.coo_matrix, scale: NDArray[np.float64]) -> _Circulant | None:
+    """The circulant part of an earlier disk block with the same entries and scales."""
+    for other, other_scale, part in done:
+        if (
+            other.shape == block.shape
+            and other.nnz == block.nnz
+            and np.array_equal(other.row, block.row)
+            and np.array_equal(other.col, block.col)
+            and np.array_equal(other.data, block.data)
+            and np.array_equal(other_scale, scale)
+        ):
+            return part
+    return None
 
 
 def _disk_couplings_ok(system: SpinningSystem, disks: list[CyclicDisk]) -> list[CyclicDisk]:
     """Drop disks whose elastic coordinates couple to another disk's (not block circulant)."""
-    pattern = sum(abs(getattr(system, f)) for f in MATRIX_FIELDS).tocsr()
     owner = np.full(system.n_dofs, -1)
     for i, disk in enumerate(disks):
         owner[disk.coordinates.ravel()] = i
-    coo = pattern.tocoo()
-    cross = (owner[coo.row] >= 0) & (owner[coo.col] >= 0) & (owner[coo.row] != owner[coo.col])
-    bad = set(owner[coo.row[cross]].tolist())
+    bad: set[int] = set()
+    for name in MATRIX_FIELDS:
+        mat = sp.csr_matrix(getattr(system, name))
+        row = np.repeat(owner, np.diff(mat.indptr))
+        col = owner[mat.indices]
+        cross = (row >= 0) & (col >= 0) & (row != col) & (mat.data != 0)
+        bad.update(np.unique(row[cross]).tolist())
     return [d for i, d in enumerate(disks) if i not in bad]
 
 
 def _same(a: tuple[sp.csr_matrix, ...], b: tuple[sp.csr_matrix, ...]) -> bool:
     for x, y in zip(a, b, strict=True):
-        top = max(abs(x).max() if x.nnz else 0.0, abs(y).max() if y.nnz else 0.0)
+        top = max(np.abs(x.data).max(initial=0.0), np.abs(y.data).max(initial=0.0))
+        if _same_pattern(x, y):  # x - y entry by entry, without forming it
+            gap = np.abs(x.data - y.data).max(initial=0.0)
+            if gap > TWIN_TOLERANCE * top:
+                return False
+            continue
         diff = x - y
         if diff.nnz and abs(diff).max() > TWIN_TOLERANCE * top:
             return False
     return True
+
+
+def _same_pattern(x: sp.csr_matrix, y: sp.csr_matrix) -> bool:
+    return bool(
+        x.shape == y.shape
+        and x.has_canonical_format
+        and y.has_canonical_format
+        and np.array_equal(x.indptr, y.indptr)
+        and np.array_equal(x.indices, y.indices)
+    )
 
 
 def _scaled(matrices: tuple[sp.csr_matrix, ...]):
@@ -372,6 +476,81 @@ def _rest_frequency_hz(scaled: tuple[sp.csr_matrix, ...]) -> float:
         scaled[3].toarray(), scaled[0].toarray(), eigvals_only=True, subset_by_index=[0, 0]
     )
     return float(np.sqrt(max(mu[0], 0.0)) / (2.0 * np.pi))
+
+
+@dataclass(frozen=True)
+class _BlockDiagonal:
+    """The transformed matrices with y reordered block by block (eq. S.18): block b is the
+    diagonal range ``starts[b]:starts[b + 1]`` of ``matrices``, its coordinates in y
+    ``order[starts[b]:starts[b + 1]]`` (ascending)."""
+
+    order: NDArray[np.int64]
+    starts: NDArray[np.int64]
+    matrices: tuple[sp.csr_matrix, ...]
+
+    @classmethod
+    def of(
+        cls, transformed: list[sp.csr_matrix], labels: NDArray[np.int64], n_blocks: int
+    ) -> _BlockDiagonal:
+        order = np.argsort(labels, kind="stable")
+        starts = np.searchsorted(labels[order], np.arange(n_blocks + 1))
+        return cls(order, starts, tuple(_permuted(m, order) for m in transformed))
+
+    def block(
+        self, b: int, matrices: tuple[sp.csr_matrix, ...] | None = None
+    ) -> tuple[sp.csr_matrix, ...]:
+        """Block b of the five matrices (of ``matrices`` if given, same ordering)."""
+        lo, hi = int(self.starts[b]), int(self.starts[b + 1])
+        return tuple(_diagonal_block(m, lo, hi) for m in matrices or self.matrices)
+
+    def jacobi(self) -> tuple[NDArray[np.float64], tuple[sp.csr_matrix, ...]]:
+        """Jacobi weights w and W^-1 A W^-1 of every block at once (eq. S.10), in this order."""
+        mass, k0 = self.matrices[0], self.matrices[3]
+        w = np.sqrt(np.maximum(k0.diagonal() + DEFAULT_SHIFT_RAD_S**2 * mass.diagonal(), 1e-300))
+        inv = 1.0 / w
+
+        def scaled(m: sp.csr_matrix) -> sp.csr_matrix:
+            rows = np.repeat(inv, np.diff(m.indptr))
+            out = sp.csr_matrix(((rows * m.data) * inv[m.indices], m.indices, m.indptr), m.shape)
+            out.eliminate_zeros()
+            return out
+
+        return w, tuple(scaled(m) for m in self.matrices)
+
+    def conservative(self) -> NDArray[np.bool_]:
+        """``_block_is_conservative`` of every block at once: no damping, K0 and K2
+        symmetric, G1 skew, each to SYMMETRY_TOLERANCE of the block's largest entry."""
+        _, damping, gyro, k0, k2 = self.matrices
+        out = _block_max(damping, self.starts) == 0
+        for mat, sign in ((k0, 1.0), (k2, 1.0), (gyro, -1.0)):
+            gap = _block_max(sp.csr_matrix(mat - sign * mat.T), self.starts)
+            out &= gap <= SYMMETRY_TOLERANCE * _block_max(mat, self.starts)
+        return out
+
+
+def _permuted(mat: sp.csr_matrix, order: NDArray[np.int64]) -> sp.csr_matrix:
+    out = sp.csr_matrix(mat[order][:, order])
+    out.sort_indices()
+    return out
+
+
+def _diagonal_block(mat: sp.csr_matrix, lo: int, hi: int) -> sp.csr_matrix:
+    """Rows and columns lo:hi of a block-diagonal CSR matrix (nothing outside the block)."""
+    a, b = mat.indptr[lo], mat.indptr[hi]
+    return sp.csr_matrix(
+        (mat.data[a:b].copy(), mat.indices[a:b] - lo, mat.indptr[lo : hi + 1] - a),
+        shape=(hi - lo, hi - lo),
+    )
+
+
+def _block_max(mat: sp.csr_matrix, starts: NDArray[np.int64]) -> NDArray[np.float64]:
+    """Largest |entry| of each diagonal block ``starts[b]:starts[b + 1]`` (0 if empty)."""
+    bounds = mat.indptr[starts]
+    out = np.zeros(len(starts) - 1)
+    nonempty = np.diff(bounds) > 0
+    if np.any(nonempty):
+        out[nonempty] = np.maximum.reduceat(np.abs(mat.data), bounds[:-1][nonempty])
+    return out
 
 
 def _block_is_conservative(matrices: tuple[sp.csr_matrix, ...]) -> bool:
@@ -444,7 +623,6 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
         y_harm[disk.coordinates.ravel()] = np.tile(disk.harmonics, n_groups)
         y_group[disk.coordinates.ravel()] = np.repeat(np.arange(n_groups), n_theta)
         y_part[disk.coordinates.ravel()] = np.tile(np.arange(n_theta), n_groups)
-    index = system.dof_index
 
     def pairs(coords: NDArray[np.int64]):
         """Quarter-turn pairs (u, v), (theta_x, theta_y), (cos, sin) of a block (eq. S.21)."""
@@ -465,30 +643,32 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
                 if ref.kind not in (U, THETA_X):
                     return None
                 other = V if ref.kind == U else THETA_Y
-                partner = index.of(ref.part, ref.node, other)
+                partner = system.coordinate(ref.part, ref.node, other)
                 family = 0 if ref.kind == U else 1
             if int(partner) not in pos:
                 return None
             out.append((i, pos[int(partner)], family))
         return np.array(out, dtype=np.int64).reshape(-1, 3).T if out else None
 
-    order = np.argsort(labels, kind="stable")
-    starts = np.searchsorted(labels[order], np.arange(n_blocks + 1))
+    diagonal = _BlockDiagonal.of(transformed, labels, n_blocks)
+    starts = diagonal.starts
+    weights, scaled_all = diagonal.jacobi()
+    conservative = diagonal.conservative()
     blocks: list[HarmonicBlock] = []
     candidates: dict[tuple, list[int]] = defaultdict(list)
     rest: dict[int, float] = {}
     scaling: dict[int, tuple] = {}
     for b in range(n_blocks):
-        coords = np.sort(order[starts[b] : starts[b + 1]])
+        coords = diagonal.order[starts[b] : starts[b + 1]]
         d, k = np.unique(y_disk[coords]), np.unique(y_harm[coords])
         single = len(d) == 1 and len(k) == 1 and d[0] >= 0
         disk_id, harm = (int(d[0]), int(k[0])) if single else (-1, -1)
-        mats = tuple(m[coords][:, coords].tocsr() for m in transformed)
+        mats = diagonal.block(b)
         key = (len(coords), harm, tuple(m.nnz for m in mats))
         twin = next((t for t in candidates[key] if _same(blocks[t].matrices, mats)), b)
         if twin == b:
             candidates[key].append(b)
-            scaling[b] = _scaled(mats)
+            scaling[b] = (weights[starts[b] : starts[b + 1]].copy(), diagonal.block(b, scaled_all))
             rest[b] = _rest_frequency_hz(scaling[b][1]) if single else 0.0
         whirl = None
         if b == twin and len(coords) <= (SMALL_BLOCK_MAX_DOFS if single else DENSE_BLOCK_MAX_DOFS):
@@ -504,7 +684,7 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
                 weights=scaling[twin][0],
                 scaled=scaling[twin][1],
                 rest_frequency_hz=rest[twin],
-                conservative=_block_is_conservative(mats),
+                conservative=bool(conservative[b]),
                 whirl=whirl if b == twin else blocks[twin].whirl,
             )
         )
