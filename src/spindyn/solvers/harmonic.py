@@ -13,7 +13,7 @@ twins, and each single-disk block carries f_r(k, 0) for the bound of eq. S.19.
 from __future__ import annotations
 
 from collections import defaultdict
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -262,6 +262,10 @@ class _Circulant:
     alpha: NDArray[np.float64]
     beta: NDArray[np.float64]
     error2: float
+    """Also of the transformed entries dropped as rounding (``kept``: the others)."""
+    kept: tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]] = field(
+        default=(np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0)), repr=False
+    )
 
     @classmethod
     def of(cls, block: sp.coo_matrix, n: int, n_groups: int, scale: NDArray[np.float64]):
@@ -289,7 +293,18 @@ class _Circulant:
         alpha = _run_sums(mean[:, None] * np.cos(angle), first)
         beta = _run_sums(mean[:, None] * np.sin(angle), first)
         pg_r, pg_c = np.divmod(pair[first], n_groups)
-        return cls(pg_r, pg_c, alpha, beta, float(error2))
+        part = cls(pg_r, pg_c, alpha, beta, float(error2))
+        # the transformed entries in local indices l = g n + p, rounding dropped (eq. S.18)
+        rows, cols, vals = part.entries(np.arange(n_groups * n).reshape(n_groups, n))
+        rows, cols, vals, dropped2 = _dropped(rows, cols, vals, scale)
+        return replace(part, error2=part.error2 + dropped2, kept=(rows, cols, vals))
+
+    def placed(self, coords: NDArray[np.int64]):
+        """The kept entries (rows and columns in y) of the disk with group coordinates
+        ``coords`` (n_groups, n)."""
+        flat = coords.ravel()
+        rows, cols, vals = self.kept
+        return flat[rows], flat[cols], vals
 
     def entries(self, coords: NDArray[np.int64]):
         """Rows, columns (in y) and values of the transformed block of the disk whose groups
@@ -351,7 +366,8 @@ def _transform(
 ) -> tuple[sp.csr_matrix, float]:
     """Q^T A Q with entries |A_ij| <= DROP_TOLERANCE sqrt(s_i s_j) dropped, and the scaled
     Frobenius norm of what was dropped (eqs. S.17-S.18); ``scale`` s is uniform over each
-    disk group, so it is the same in q and in y."""
+    disk group, so it is the same in q and in y. The pieces (other x other, disk x other,
+    other x disk, disk x disk) hold distinct entries: each is pruned on its own."""
     mat = sp.csr_matrix(mat)
     n = mat.shape[0]
     cyclic = np.zeros(n, dtype=bool)
@@ -360,8 +376,7 @@ def _transform(
     other = np.flatnonzero(~cyclic)
     other_rows = mat[other]
     sub = other_rows[:, other].tocoo()
-    rows, cols, vals = [other[sub.row]], [other[sub.col]], [sub.data]
-    error2 = 0.0
+    pieces = [_dropped(other[sub.row], other[sub.col], sub.data, scale)]
     done: list[tuple[sp.coo_matrix, NDArray[np.float64], _Circulant]] = []
     for disk in disks:
         local = disk.coordinates.ravel()
@@ -373,39 +388,40 @@ def _transform(
         nz = np.flatnonzero(np.diff(right.indptr))
         dense = right[:, nz].toarray().reshape(n_groups, n_theta, len(nz))
         out = np.einsum("pj,gjc->gpc", fourier, dense)
-        rows.append(np.repeat(disk.coordinates.ravel(), len(nz)))
-        cols.append(np.tile(other[nz], local.size))
-        vals.append(out.ravel())
+        rows = np.repeat(disk.coordinates.ravel(), len(nz))
+        pieces.append(_dropped(rows, np.tile(other[nz], local.size), out.ravel(), scale))
         left = other_rows[:, local].tocsr()
         nz = np.flatnonzero(np.diff(left.indptr))
         dense = left[nz].toarray().reshape(len(nz), n_groups, n_theta)
         out = np.einsum("pj,cgj->cgp", fourier, dense)
-        rows.append(np.repeat(other[nz], local.size))
-        cols.append(np.tile(disk.coordinates.ravel(), len(nz)))
-        vals.append(out.ravel())
+        rows = np.repeat(other[nz], local.size)
+        pieces.append(_dropped(rows, np.tile(local, len(nz)), out.ravel(), scale))
         block = disk_rows[:, local].tocoo()
         part = _known(done, block, scale[local])  # identical disks: computed once
         if part is None:
             part = _Circulant.of(block, n_theta, n_groups, scale[local])
             done.append((block, scale[local], part))
-        r, c, v = part.entries(disk.coordinates)
-        e2 = part.error2
-        rows.append(r)
-        cols.append(c)
-        vals.append(v)
-        error2 += e2
-    full = sp.coo_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+        pieces.append((*part.placed(disk.coordinates), part.error2))
+    kept = sp.coo_matrix(
+        (
+            np.concatenate([v for _, _, v, _ in pieces]),
+            (
+                np.concatenate([r for r, _, _, _ in pieces]),
+                np.concatenate([c for _, c, _, _ in pieces]),
+            ),
+        ),
+        shape=(n, n),
     ).tocsr()
-    full.sum_duplicates()
-    row = np.repeat(np.arange(n), np.diff(full.indptr))
-    col, data = full.indices, full.data
-    small = np.abs(data) <= DROP_TOLERANCE * np.sqrt(scale[row] * scale[col])
-    error2 += float(np.sum(data[small] ** 2 / (scale[row[small]] * scale[col[small]])))
+    return kept, float(np.sqrt(sum(e2 for _, _, _, e2 in pieces)))
+
+
+def _dropped(rows, cols, vals, scale: NDArray[np.float64]):
+    """Entries without those |A_ij| <= DROP_TOLERANCE sqrt(s_i s_j) (rounding, eq. S.18), and
+    the scaled sum of squares of those dropped."""
+    small = np.abs(vals) <= DROP_TOLERANCE * np.sqrt(scale[rows] * scale[cols])
+    error2 = float(np.sum(vals[small] ** 2 / (scale[rows[small]] * scale[cols[small]])))
     keep = ~small
-    indptr = np.concatenate([[0], np.cumsum(keep)])[full.indptr]
-    kept = sp.csr_matrix((data[keep], col[keep], indptr), shape=(n, n))
-    return kept, float(np.sqrt(error2))
+    return rows[keep], cols[keep], vals[keep], error2
 
 
 def _known(done, block: sp.coo_matrix, scale: NDArray[np.float64]) -> _Circulant | None:
@@ -597,8 +613,8 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
         return None
     # reference scales (eq. S.18): each matrix's own row maxima, raised to those of M for the
     # inertial matrices (G1 and K2 are M times harmonic numbers; a row of G1 may be 0)
-    mass_scale = _row_scale(system.mass, disks)
     scales = {name: _row_scale(getattr(system, name), disks) for name in MATRIX_FIELDS}
+    mass_scale = scales["mass"]
     for name in ("gyroscopic_per_rad_s", "stiffness_per_rad_s2"):
         scales[name] = np.maximum(scales[name], mass_scale)
     transformed, errors = [], []
