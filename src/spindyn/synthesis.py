@@ -79,6 +79,7 @@ def synthesize(
         dtype=np.int64,
     )
     transformation = compatibility_transformation(int(offsets[-1]), pairs, fixed_local)
+    # the representative of coordinate j: the lowest DOF with a one in column j
     representatives = np.flatnonzero(np.diff(transformation.indptr))[
         np.unique(transformation.indices, return_index=True)[1]
     ]
@@ -279,8 +280,11 @@ class _Move:
             drops=not bool(free.all()),
         )
 
-    def __call__(self, whole: Congruence, block: sp.csr_matrix):
-        """Coordinates (columns), values and per-row counts of the moved rows, in order."""
+    def __call__(
+        self, whole: Congruence, block: sp.csr_matrix
+    ) -> tuple[NDArray, NDArray[np.float64], NDArray[np.int64]]:
+        """Coordinates (columns, T's index type), values and per-row counts of the moved rows,
+        in order."""
         if not len(self.own):
             return np.zeros(0, dtype=whole.coordinate.dtype), np.zeros(0), np.zeros(0, np.int64)
         own = self.own
@@ -322,7 +326,13 @@ def _ordered_from(coordinate: NDArray[np.int64]) -> int:
     return int(position[first]) if first < len(position) else len(coordinate)
 
 
-def _sort_heads(cols, vals, indptr, head, n: int):
+def _sort_heads(
+    cols: NDArray[np.int64],
+    vals: NDArray[np.float64],
+    indptr: NDArray[np.int64],
+    head: NDArray[np.bool_],
+    n: int,
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     """Sort each row's leading entries (``head``, the first of every row) by coordinate."""
     where = np.flatnonzero(head)
     if not len(where):
@@ -339,7 +349,12 @@ def _sort_heads(cols, vals, indptr, head, n: int):
     return cols, vals
 
 
-def _merged(cols, vals, start, summed: sp.csr_matrix) -> sp.csr_matrix:
+def _merged(
+    cols: NDArray[np.int64],
+    vals: NDArray[np.float64],
+    start: NDArray[np.int64],
+    summed: sp.csr_matrix,
+) -> sp.csr_matrix:
     """The moved rows (row j at ``start[j]:start[j + 1]``) with the summed rows inserted:
     the system matrix, exact zeros removed (as a sparse product leaves them)."""
     n = summed.shape[0]
@@ -353,7 +368,9 @@ def _merged(cols, vals, start, summed: sp.csr_matrix) -> sp.csr_matrix:
     return out
 
 
-def _interleaved(moved: NDArray, inserted: NDArray, at: NDArray, summed: sp.csr_matrix, rows):
+def _interleaved(
+    moved: NDArray, inserted: NDArray, at: NDArray, summed: sp.csr_matrix, rows: NDArray
+) -> NDArray:
     """``moved`` with row ``rows[r]`` of ``summed`` (its part of ``inserted``) put at ``at[r]``."""
     pieces = np.split(moved, at)
     extra = np.split(inserted, summed.indptr[rows[1:]])

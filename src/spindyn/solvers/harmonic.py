@@ -268,7 +268,9 @@ class _Circulant:
     )
 
     @classmethod
-    def of(cls, block: sp.coo_matrix, n: int, n_groups: int, scale: NDArray[np.float64]):
+    def of(
+        cls, block: sp.coo_matrix, n: int, n_groups: int, scale: NDArray[np.float64]
+    ) -> _Circulant:
         """From the block in local indices l = g n + j and the row maxima (uniform over a
         group's columns)."""
         group = np.repeat(np.arange(n_groups, dtype=block.row.dtype), n)
@@ -299,14 +301,18 @@ class _Circulant:
         rows, cols, vals, dropped2 = _dropped(rows, cols, vals, scale)
         return replace(part, error2=part.error2 + dropped2, kept=(rows, cols, vals))
 
-    def placed(self, coords: NDArray[np.int64]):
+    def placed(
+        self, coords: NDArray[np.int64]
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
         """The kept entries (rows and columns in y) of the disk with group coordinates
         ``coords`` (n_groups, n)."""
         flat = coords.ravel()
         rows, cols, vals = self.kept
         return flat[rows], flat[cols], vals
 
-    def entries(self, coords: NDArray[np.int64]):
+    def entries(
+        self, coords: NDArray[np.int64]
+    ) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64]]:
         """Rows, columns (in y) and values of the transformed block of the disk whose groups
         have coordinates ``coords`` (n_groups, n) (eq. S.17)."""
         n = coords.shape[1]
@@ -337,7 +343,9 @@ def _compact(values: NDArray[np.int64], bound: int) -> tuple[NDArray[np.int64], 
     return table[values], present
 
 
-def _classes(key: NDArray[np.int64], bound: int):
+def _classes(
+    key: NDArray[np.int64], bound: int
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]]:
     """``np.unique(key, return_inverse=True, return_counts=True)`` for 0 <= key < bound, by
     counting when the bound is small against the number of keys (no sort)."""
     if bound > 8 * len(key) + 1024:
@@ -415,7 +423,12 @@ def _transform(
     return kept, float(np.sqrt(sum(e2 for _, _, _, e2 in pieces)))
 
 
-def _dropped(rows, cols, vals, scale: NDArray[np.float64]):
+def _dropped(
+    rows: NDArray[np.int64],
+    cols: NDArray[np.int64],
+    vals: NDArray[np.float64],
+    scale: NDArray[np.float64],
+) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.float64], float]:
     """Entries without those |A_ij| <= DROP_TOLERANCE sqrt(s_i s_j) (rounding, eq. S.18), and
     the scaled sum of squares of those dropped."""
     small = np.abs(vals) <= DROP_TOLERANCE * np.sqrt(scale[rows] * scale[cols])
@@ -424,7 +437,11 @@ def _dropped(rows, cols, vals, scale: NDArray[np.float64]):
     return rows[keep], cols[keep], vals[keep], error2
 
 
-def _known(done, block: sp.coo_matrix, scale: NDArray[np.float64]) -> _Circulant | None:
+def _known(
+    done: list[tuple[sp.coo_matrix, NDArray[np.float64], _Circulant]],
+    block: sp.coo_matrix,
+    scale: NDArray[np.float64],
+) -> _Circulant | None:
     """The circulant part of an earlier disk block with the same entries and scales."""
     for other, other_scale, part in done:
         if (
