@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from scipy.sparse.csgraph import connected_components
 
 from spindyn.dofs import RIGID_NODE, THETA_X, THETA_Y, U, V
-from spindyn.pencil import SYMMETRY_TOLERANCE, is_symmetric
+from spindyn.pencil import SYMMETRY_TOLERANCE
 from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.cyclic_whirl import WhirlHalf, whirl_half
 from spindyn.solvers.sparse import (
@@ -495,14 +495,6 @@ def _same_pattern(x: sp.csr_matrix, y: sp.csr_matrix) -> bool:
     )
 
 
-def _scaled(matrices: tuple[sp.csr_matrix, ...]):
-    """Jacobi weights and scaled matrices W^-1 A W^-1 of a block (eq. S.10)."""
-    mass, k0 = matrices[0], matrices[3]
-    w = np.sqrt(np.maximum(k0.diagonal() + DEFAULT_SHIFT_RAD_S**2 * mass.diagonal(), 1e-300))
-    inv = sp.diags(1.0 / w)
-    return w, tuple((inv @ m @ inv).tocsr() for m in matrices)
-
-
 def _rest_frequency_hz(scaled: tuple[sp.csr_matrix, ...]) -> float:
     """Lowest frequency of (K0, M) [Hz], f_r(k, 0) of eq. S.19."""
     mu = sla.eigh(
@@ -551,8 +543,9 @@ class _BlockDiagonal:
         return w, tuple(scaled(m) for m in self.matrices)
 
     def conservative(self) -> NDArray[np.bool_]:
-        """``_block_is_conservative`` of every block at once: no damping, K0 and K2
-        symmetric, G1 skew, each to SYMMETRY_TOLERANCE of the block's largest entry."""
+        """Whether each block is conservative (its own part of eq. S.2): no damping, K0 and
+        K2 symmetric and G1 skew, each to SYMMETRY_TOLERANCE of the block's largest entry
+        (``pencil.is_symmetric`` of the block)."""
         _, damping, gyro, k0, k2 = self.matrices
         out = _block_max(damping, self.starts) == 0
         for mat, sign in ((k0, 1.0), (k2, 1.0), (gyro, -1.0)):
@@ -584,14 +577,6 @@ def _block_max(mat: sp.csr_matrix, starts: NDArray[np.int64]) -> NDArray[np.floa
     if np.any(nonempty):
         out[nonempty] = np.maximum.reduceat(np.abs(mat.data), bounds[:-1][nonempty])
     return out
-
-
-def _block_is_conservative(matrices: tuple[sp.csr_matrix, ...]) -> bool:
-    """No damping, K0 and K2 symmetric, G1 skew (the block's own part of eq. S.2)."""
-    _, damping, gyro, k0, k2 = matrices
-    if damping.nnz and np.any(damping.data):
-        return False
-    return is_symmetric(k0) and is_symmetric(k2) and is_symmetric(gyro, -1.0)
 
 
 def harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | None:
