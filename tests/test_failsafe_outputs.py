@@ -128,7 +128,7 @@ def test_ctrl_c_while_writing_leaves_nothing(
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(spindyn.plotting.mode_shape, "plot_mode_shape", interrupted)
+    monkeypatch.setattr(spindyn.plotting.mode_shape.ModeShapeRenderer, "write_png", interrupted)
     out = tmp_path / "o"
     argv = ["modes", str(HDD_EXAMPLE), "--rpm", "0", "--modes", "2", *COARSE, "--out", str(out)]
     code = cli.main(argv)

@@ -185,6 +185,26 @@ def test_repeated_frequencies_are_noted_as_multiplicity(tiny) -> None:
     assert "\u00d7" not in mode_title(repeated, 0)
 
 
+def test_the_reused_figure_draws_the_same_pixels_as_a_new_one(tiny, tmp_path: Path) -> None:
+    """ModeShapeRenderer (shared parts rendered once, copied into every picture) writes the
+    PNG that plot_mode_shape + savefig writes, pixel for pixel, also when the legend changes
+    (axial motion), the frame changes (another geometry) and back."""
+    import matplotlib.image
+
+    from spindyn.plotting.mode_shape import ModeShapeRenderer
+
+    _, _, system, _, result = tiny
+    renderer = ModeShapeRenderer(system, result, 60)
+    cases = [(0, None), (1, None), (0, _hand_geometry(0.0, axial_fraction=0.6)), (2, None)]
+    for n, (index, geo) in enumerate(cases):
+        renderer.write_png(tmp_path / f"r{n}.png", index, geometry=geo)
+        fig = plot_mode_shape(system, result, index, geometry=geo)
+        fig.savefig(tmp_path / f"s{n}.png", format="png", dpi=60)
+        reused = matplotlib.image.imread(tmp_path / f"r{n}.png")
+        assert reused.shape == (288, 540, 4)
+        np.testing.assert_array_equal(reused, matplotlib.image.imread(tmp_path / f"s{n}.png"))
+
+
 def test_whirl_gif_has_one_period_of_changing_frames(tiny, tmp_path: Path) -> None:
     import imageio.v3 as iio
 

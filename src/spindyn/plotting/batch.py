@@ -1,9 +1,12 @@
 """Many mode-shape pictures at once, in parallel worker processes where that pays.
 
-A picture costs ~0.1-0.2 s (mostly matplotlib's rasterisation of the 3-D view); with more than
-``PARALLEL_FROM`` pictures and more than one CPU, they are drawn by forked workers (POSIX
-only; elsewhere, or if forking fails, one after another). Workers inherit the system and the
-modes through the fork and return nothing but the files they wrote.
+PNGs are drawn by one ``ModeShapeRenderer`` per process: the parts every picture shares (3-D
+box, ticks, labels, colour bar, hub/shaft frame) are rendered once, with the first picture, and
+copied into each later one, so a picture after the first costs ~0.05 s instead of ~0.15 s.
+With at least ``PARALLEL_FROM`` jobs and more than one CPU, the first picture is drawn here and
+the rest by forked workers (POSIX only; elsewhere, or if forking fails, one after another),
+which inherit the system, the modes and that renderer, shared parts already drawn, through the
+fork and return nothing but the files they wrote.
 """
 
 from __future__ import annotations
@@ -27,13 +30,22 @@ PICTURE_DPI = 90
 _JOB: dict[str, Any] = {}
 
 
+def _renderer(dpi: int) -> Any:
+    """This process' ``ModeShapeRenderer`` of the job's modes at ``dpi`` (made on first use)."""
+    from spindyn.plotting.mode_shape import ModeShapeRenderer
+
+    renderer = _JOB.get("renderer")
+    if renderer is None or renderer.dpi != dpi:
+        renderer = _JOB["renderer"] = ModeShapeRenderer(_JOB["system"], _JOB["result"], dpi)
+    return renderer
+
+
 def _draw(kind: str, index: int, path: str, dpi: int) -> str:
     from spindyn.plotting.export import write_mode_vtu, write_whirl_gif
-    from spindyn.plotting.mode_shape import plot_mode_shape
 
     system, result = _JOB["system"], _JOB["result"]
     if kind == "png":
-        plot_mode_shape(system, result, index).savefig(path, format="png", dpi=dpi)
+        _renderer(dpi).write_png(path, index)
     elif kind == "gif":
         write_whirl_gif(path, system, result, index)
     elif kind == "vtu":
@@ -74,15 +86,27 @@ def write_mode_files(
     try:
         n_workers = _workers(len(jobs))
         use_pool = (len(jobs) >= PARALLEL_FROM and n_workers > 1) if parallel is None else parallel
+        written: dict[int, Path] = {}  # job number -> file
         if use_pool and "fork" in multiprocessing.get_all_start_methods():
+            pngs = [n for n, (kind, _, _) in enumerate(jobs) if kind == "png"]
+            if pngs:  # the parts all pictures share are drawn here, once, before forking
+                kind, i, p = jobs[pngs[0]]
+                written[pngs[0]] = Path(_draw(kind, int(i), str(p), dpi))
             try:
                 ctx = multiprocessing.get_context("fork")
                 with ProcessPoolExecutor(max(n_workers, 2), mp_context=ctx) as pool:
-                    futures = [pool.submit(_draw, k, i, str(p), dpi) for k, i, p in jobs]
-                    return [Path(f.result()) for f in futures]
+                    futures = {
+                        n: pool.submit(_draw, k, int(i), str(p), dpi)
+                        for n, (k, i, p) in enumerate(jobs)
+                        if n not in written
+                    }
+                    written.update((n, Path(f.result())) for n, f in futures.items())
             except (OSError, RuntimeError):
-                pass  # no workers: draw here
-        return [Path(_draw(k, int(i), str(p), dpi)) for k, i, p in jobs]
+                pass  # no workers: draw the rest here
+        for n, (k, i, p) in enumerate(jobs):
+            if n not in written:
+                written[n] = Path(_draw(k, int(i), str(p), dpi))
+        return [written[n] for n in range(len(jobs))]
     finally:
         _JOB.clear()
 
