@@ -188,17 +188,26 @@ def test_repeated_frequencies_are_noted_as_multiplicity(tiny) -> None:
 def test_the_reused_figure_draws_the_same_pixels_as_a_new_one(tiny, tmp_path: Path) -> None:
     """ModeShapeRenderer (shared parts rendered once, copied into every picture) writes the
     PNG that plot_mode_shape + savefig writes, pixel for pixel, also when the legend changes
-    (axial motion), the frame changes (another geometry) and back."""
+    (axial motion) and back, and when the frame changes (another geometry) and back."""
     import matplotlib.image
 
     from spindyn.plotting.mode_shape import ModeShapeRenderer
 
     _, _, system, _, result = tiny
+    geo = mode_shape_geometry(system, result.shapes[:, 0])
+    lift = 0.6 * geo.amplitude
+    axial = replace(
+        geo,
+        beams=tuple(
+            replace(b, displacement=b.displacement + [[0], [0], [lift]]) for b in geo.beams
+        ),
+    )
     renderer = ModeShapeRenderer(system, result, 60)
-    cases = [(0, None), (1, None), (0, _hand_geometry(0.0, axial_fraction=0.6)), (2, None)]
-    for n, (index, geo) in enumerate(cases):
-        renderer.write_png(tmp_path / f"r{n}.png", index, geometry=geo)
-        fig = plot_mode_shape(system, result, index, geometry=geo)
+    cases = [(0, None), (1, None), (0, axial), (1, None)]
+    cases += [(0, _hand_geometry(0.0, axial_fraction=0.6)), (2, None)]
+    for n, (index, given) in enumerate(cases):
+        renderer.write_png(tmp_path / f"r{n}.png", index, geometry=given)
+        fig = plot_mode_shape(system, result, index, geometry=given)
         fig.savefig(tmp_path / f"s{n}.png", format="png", dpi=60)
         reused = matplotlib.image.imread(tmp_path / f"r{n}.png")
         assert reused.shape == (288, 540, 4)

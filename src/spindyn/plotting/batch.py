@@ -82,6 +82,9 @@ def write_mode_files(
     _JOB.update(system=system, result=result)
     if any(kind in ("png", "gif") for kind, _, _ in jobs):
         import matplotlib.backends.backend_agg  # noqa: F401 - imported once, before forking
+        import matplotlib.colorbar  # noqa: F401
+        import matplotlib.figure  # noqa: F401
+        import matplotlib.image  # noqa: F401
         import mpl_toolkits.mplot3d  # noqa: F401
     try:
         n_workers = _workers(len(jobs))

@@ -11,6 +11,7 @@ frames and VTK files take their real part at any phase.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,7 +19,7 @@ from numpy.typing import NDArray
 from spindyn.dofs import RIGID_NODE, U, V, Z
 from spindyn.substructures.beam import BeamSubstructure
 from spindyn.substructures.disk import DiskSubstructure
-from spindyn.substructures.disk_surface import surface_grid, total_deflection
+from spindyn.substructures.disk_surface import deflection_matrix, surface_grid
 from spindyn.system import SpinningSystem
 
 MIN_GRID_INTERVALS = (8, 96)
@@ -128,6 +129,8 @@ def mode_shape_geometry(
     system: SpinningSystem,
     shape: NDArray[np.complex128],
     points_per_element: tuple[int, int] | None = None,
+    *,
+    surfaces: dict[Any, Any] | None = None,
 ) -> ModeShapeGeometry:
     """The complex displacement of every disk point of a fine grid and every beam node.
 
@@ -137,6 +140,8 @@ def mode_shape_geometry(
     shape : (n_dofs,) mode shape x in the system's coordinates q.
     points_per_element : sub-intervals per element edge (radial, circumferential); default
         enough for ``MIN_GRID_INTERVALS`` over the disk.
+    surfaces : a dict kept between calls for the same system (many modes): it holds every
+        disk's grid and deflection operator (``deflection_matrix``), the same for all modes.
     """
     heights = disk_heights_m(system)
     disks, beams = [], []
@@ -147,8 +152,13 @@ def mode_shape_geometry(
                 max(2, -(-MIN_GRID_INTERVALS[0] // sub.mesh.n_radial)),
                 max(2, -(-MIN_GRID_INTERVALS[1] // sub.mesh.n_circumferential)),
             )
-            r, theta = surface_grid(sub, *per_element)
-            w = total_deflection(sub, x_local, r, theta)
+            known = surfaces if surfaces is not None else {}
+            key = (sub.name, per_element)
+            if key not in known:
+                r, theta = surface_grid(sub, *per_element)
+                known[key] = (r, theta, deflection_matrix(sub, r, theta))
+            r, theta, operator = known[key]
+            w = np.asarray(operator @ x_local).reshape(r.shape)
 
             def rigid(kind: str, sub: DiskSubstructure = sub, x: NDArray = x_local) -> complex:
                 key = (RIGID_NODE, kind)

@@ -297,9 +297,11 @@ def draw_mode_picture(
     geometry: ModeShapeGeometry,
     result: ModalResult,
     index: int,
+    *,
+    legend: bool = True,
 ) -> list[Any]:
-    """Draw one mode into a ``picture_frame``: the 3-D parts, the hub/shaft lines and their
-    legend, the title and the relative-amplitude note.
+    """Draw one mode into a ``picture_frame``: the 3-D parts, the hub/shaft lines and (unless
+    ``legend`` is False) their legend, the title and the relative-amplitude note.
 
     Returns
     -------
@@ -309,6 +311,8 @@ def draw_mode_picture(
     artists = draw_mode_3d(ax3, geometry, display_scale(geometry), amplitude)
     if elevation is not None:
         artists += _elevation(elevation, geometry, amplitude)
+        if legend:
+            artists.append(_elevation_legend(elevation))
     title = fig.suptitle(mode_title(result, index), fontsize=10, y=0.975)
     note = fig.text(
         0.33 if elevation is not None else 0.45,
@@ -336,8 +340,8 @@ def _elevation_frame(ax: Any) -> None:
 
 
 def _elevation(ax: Any, geo: ModeShapeGeometry, amplitude: float) -> list[Any]:
-    """Hub/shaft u, v and axial displacement against height, over the mode's largest one, and
-    their legend (the lines and the legend are returned)."""
+    """Hub/shaft u, v and axial displacement against height, over the mode's largest one (the
+    lines are returned)."""
     ref = amplitude if amplitude > 0 else 1.0
     lines: list[Any] = []
     for b in geo.beams:
@@ -361,10 +365,24 @@ def _elevation(ax: Any, geo: ModeShapeGeometry, amplitude: float) -> list[Any]:
             linewidth=0.9,
             label="disk rim w range" if k == 0 else None,
         )
-    legend = ax.legend(
+    return lines
+
+
+def _elevation_legend(ax: Any) -> Any:
+    """The legend of the hub/shaft lines, above the Axes."""
+    return ax.legend(
         fontsize=6, loc="lower center", bbox_to_anchor=(0.5, 1.07), ncol=2, frameon=False
     )
-    return [*lines, legend]
+
+
+def _legend_key(ax: Any) -> tuple[Any, ...]:
+    """What the legend of ``ax``'s lines shows: label and style of every labelled line."""
+    return tuple(
+        (ln.get_label(), ln.get_color(), ln.get_linestyle(), ln.get_linewidth())
+        + (ln.get_marker(), ln.get_alpha())
+        for ln in ax.get_lines()
+        if not ln.get_label().startswith("_")
+    )
 
 
 PNG_COMPRESS_LEVEL = 3
@@ -374,15 +392,17 @@ default level 6 here and a third faster to write (the pixels are the same, PNG i
 
 class ModeShapeRenderer:
     """Many modes of one system as PNGs on one reused figure, each the same picture as
-    ``plot_mode_shape(...).savefig(path, dpi=dpi)``.
+    ``plot_mode_shape(...).savefig(path, dpi=dpi)``, pixel for pixel.
 
     What is the same for every mode (the 3-D box with its panes, grid, ticks and labels, the
-    colour bar, the hub/shaft Axes' frame: two thirds of a picture's drawing) is rendered once
-    and copied into the canvas before each picture; only the mode's surfaces and lines, the
-    hub/shaft lines and legend, the title and the note are drawn on top, in the order a full
-    draw would draw them. All static parts lie below the mode's artists in that order (the 3-D
-    Axes draws its panes and axes first; the hub/shaft lines stay inside the frame), so the
-    pixels are those of a full draw.
+    colour bar, the hub/shaft Axes' frame: two thirds of a picture's drawing) is rendered once,
+    the "frame", and copied into the canvas before each picture; only the mode's surfaces and
+    lines, the hub/shaft lines, the title and the note are drawn on top, in the order a full
+    draw would draw them. All parts of the frame lie below the mode's artists in that order
+    (the 3-D Axes draws its panes and axes first; the hub/shaft lines stay inside their Axes),
+    so the pixels are those of a full draw. The hub/shaft legend, drawn last of its Axes and
+    outside both Axes, is drawn once for each set of entries (most modes share one; axial
+    motion adds one) and copied too.
 
     The frame is rebuilt when it would differ: other parts or heights (another system's
     geometry), or another reach of the common scale (of the modes of one system only one
@@ -390,19 +410,26 @@ class ModeShapeRenderer:
     of the disk spacing).
     """
 
+    LEGEND_MARGIN_PX = 2.0
+    """The copied legend region reaches this far beyond the legend's box [pixel]."""
+
     def __init__(self, system: SpinningSystem, result: ModalResult, dpi: float) -> None:
         self.system, self.result, self.dpi = system, result, dpi
         self._key: tuple[Any, ...] | None = None
         self._fig: Any = None
         self._axes: tuple[Any, Any] = (None, None)
         self._background: Any = None
+        self._legends: dict[tuple[Any, ...], Any] = {}
+        self._surfaces: dict[Any, Any] = {}  # the disks' grids, the same for every mode
 
     @staticmethod
     def _frame_key(geometry: ModeShapeGeometry) -> tuple[Any, ...]:
-        """What the frame depends on: the 3-D view's box and every part's heights (the
-        hub/shaft Axes' limits)."""
+        """What the frame depends on: the 3-D view's box (to 1 nm: the reach of the common
+        scale is the same fraction of the disk spacing for every mode but for rounding) and
+        every part's heights (the hub/shaft Axes' limits)."""
+        box = tuple(round(x, 6) for x in view_box_mm(geometry, display_scale(geometry)))
         heights = [d.z_m for d in geometry.disks] + [tuple(b.z_m) for b in geometry.beams]
-        return (view_box_mm(geometry, display_scale(geometry)), tuple(heights))
+        return (box, tuple(heights))
 
     def write_png(
         self,
@@ -411,20 +438,28 @@ class ModeShapeRenderer:
         *,
         geometry: ModeShapeGeometry | None = None,
     ) -> None:
-        """Write mode ``index`` as a PNG to ``path``."""
+        """Write mode ``index`` (or ``geometry``, labelled as mode ``index``) as a PNG."""
         import matplotlib.image
 
         geo = geometry or mode_shape_geometry(
-            self.system, np.asarray(self.result.require_shapes()[:, index])
+            self.system,
+            np.asarray(self.result.require_shapes()[:, index]),
+            surfaces=self._surfaces,
         )
         key = self._frame_key(geo)
         if key != self._key:
             self._fig = new_figure(*PICTURE_SIZE_IN, layout="none")
             self._fig.set_dpi(self.dpi)
             self._axes = picture_frame(self._fig, geo, display_scale(geo))
-            self._key, self._background = key, None
+            self._key, self._background, self._legends = key, None, {}
         fig, (ax3, elevation) = self._fig, self._axes
-        artists = draw_mode_picture(fig, ax3, elevation, geo, self.result, index)
+        artists = draw_mode_picture(fig, ax3, elevation, geo, self.result, index, legend=False)
+        legend_key = _legend_key(elevation) if elevation is not None else ()
+        copied_legend = self._legends.get(legend_key)
+        legend = None
+        if elevation is not None and copied_legend is None:
+            legend = _elevation_legend(elevation)
+            artists.append(legend)
         canvas = fig.canvas
         try:
             for artist in artists:
@@ -440,12 +475,17 @@ class ModeShapeRenderer:
             for group in (
                 [a for a in artists if a.axes is ax3],
                 [a for a in artists if a.axes is not ax3 and a.axes is not None],
-                [a for a in artists if a.axes is None],
             ):
                 for artist in sorted(group, key=lambda a: a.get_zorder()):
                     if hasattr(artist, "do_3d_projection"):
                         artist.do_3d_projection()
                     artist.draw(renderer)
+            if copied_legend is not None:  # after the hub/shaft lines, as its zorder says
+                canvas.restore_region(copied_legend)
+            elif legend is not None:
+                self._keep_legend(legend_key, legend, ax3, elevation)
+            for artist in (a for a in artists if a.axes is None):  # the title and the note
+                artist.draw(renderer)
             matplotlib.image.imsave(
                 path,
                 canvas.buffer_rgba(),
@@ -457,3 +497,17 @@ class ModeShapeRenderer:
         finally:
             for artist in artists:
                 artist.remove()
+
+    def _keep_legend(
+        self, legend_key: tuple[Any, ...], legend: Any, ax3: Any, elevation: Any
+    ) -> None:
+        """Copy the drawn legend's region (frame and legend) for later pictures, unless it
+        reaches into an Axes, where the mode's own artists are drawn before the legend."""
+        from matplotlib.transforms import Bbox
+
+        canvas = self._fig.canvas
+        box = legend.get_window_extent(canvas.get_renderer()).padded(self.LEGEND_MARGIN_PX)
+        inside = Bbox.intersection(box, self._fig.bbox)
+        if inside is None or inside.overlaps(ax3.bbox) or inside.overlaps(elevation.bbox):
+            return
+        self._legends[legend_key] = canvas.copy_from_bbox(inside)
