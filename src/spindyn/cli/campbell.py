@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Callable
 from typing import Any
 
 from spindyn.cli.common import (
@@ -53,6 +54,29 @@ def register(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
+def import_plotting_on_first_call(
+    update: Callable[[int, int], None] | None,
+) -> Callable[[int, int], None]:
+    """``update`` (a progress callback, or None) that also imports matplotlib on its first call.
+
+    The sweep calls it in this process as the first speeds are certified, when any worker
+    processes are already forked and busy with the rest: the import (~0.25 s) then runs beside
+    them instead of after the sweep, before the picture. Synchronous, in the calling thread, so
+    no fork ever sees a half-done import.
+    """
+    state = {"imported": False}
+
+    def progress(done: int, total: int) -> None:
+        if not state["imported"]:
+            state["imported"] = True
+            import matplotlib.backends.backend_agg  # noqa: F401
+            import matplotlib.figure  # noqa: F401
+        if update is not None:
+            update(done, total)
+
+    return progress
+
+
 def run(args: argparse.Namespace) -> int:
     from spindyn.analysis import TRACKING_MARGIN_MODES, campbell
     from spindyn.measurements import read_measured_csv
@@ -70,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
         # log-dec colouring follows lines between speeds: it needs the modes themselves
         keep = args.color_by == "log-dec" or args.critical
         update, close = progress_bar(show_progress(args))
+        update = import_plotting_on_first_call(update)
         # rows streamed while solving to an unnamed file (nothing in --out until the end);
         # the result keeps only the lines
         stream = CsvStream(outputs.out / "campbell.csv")

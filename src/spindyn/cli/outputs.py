@@ -113,7 +113,14 @@ class Outputs:
         self.created = []
 
     def save_figure(self, fig: Any, name: str, dpi: int = 120) -> None:
-        fig.savefig(self.temp_for(name), format="png", dpi=dpi)
+        from spindyn.plotting.figure import PNG_COMPRESS_LEVEL
+
+        fig.savefig(
+            self.temp_for(name),
+            format="png",
+            dpi=dpi,
+            pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL},
+        )
 
 
 def prepare_out_dir(text: str) -> Outputs:

@@ -22,6 +22,12 @@ VARIANT_COLOURS: tuple[str, ...] = (
 """Colour of each variant (tab10's first six, in an order that keeps neighbours distinct)."""
 
 
+PNG_COMPRESS_LEVEL = 3
+"""zlib level of the PNGs spindyn writes [-]: the pixels are the same at every level (PNG is
+lossless); level 3 writes a mode-shape picture in 10 ms instead of 14 ms (a Campbell diagram
+in 19 instead of 26) for files 0-6 % larger than the default level 6."""
+
+
 def new_figure(
     width_in: float = 8.0, height_in: float = 6.0, *, layout: str = "constrained"
 ) -> Any:

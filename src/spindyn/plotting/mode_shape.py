@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from spindyn.plotting.figure import new_figure
+from spindyn.plotting.figure import PNG_COMPRESS_LEVEL, new_figure
 from spindyn.plotting.geometry import ModeShapeGeometry, mode_shape_geometry
 from spindyn.results import ModalResult
 from spindyn.system import SpinningSystem
@@ -383,11 +383,6 @@ def _legend_key(ax: Any) -> tuple[Any, ...]:
         for ln in ax.get_lines()
         if not ln.get_label().startswith("_")
     )
-
-
-PNG_COMPRESS_LEVEL = 3
-"""zlib level of the mode-shape PNGs written by ``ModeShapeRenderer`` [-]: as small as the
-default level 6 here and a third faster to write (the pixels are the same, PNG is lossless)."""
 
 
 class ModeShapeRenderer:
