@@ -214,6 +214,20 @@ def test_the_reused_figure_draws_the_same_pixels_as_a_new_one(tiny, tmp_path: Pa
         np.testing.assert_array_equal(reused, matplotlib.image.imread(tmp_path / f"s{n}.png"))
 
 
+def test_write_png_reads_back_with_its_pixels_and_resolution(tmp_path: Path) -> None:
+    from PIL import Image
+
+    from spindyn.plotting.figure import write_png
+
+    rgba = np.random.default_rng(1).integers(0, 256, (7, 5, 4), dtype=np.uint8)
+    write_png(tmp_path / "r.png", rgba, 90)
+    with Image.open(tmp_path / "r.png") as image:
+        assert image.mode == "RGBA" and image.size == (5, 7)
+        np.testing.assert_allclose(image.info["dpi"], (90, 90), rtol=1e-3)
+        assert image.info["Software"].startswith("Matplotlib version")
+        np.testing.assert_array_equal(np.asarray(image), rgba)
+
+
 def test_whirl_gif_has_one_period_of_changing_frames(tiny, tmp_path: Path) -> None:
     import imageio.v3 as iio
 

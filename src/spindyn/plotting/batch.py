@@ -84,7 +84,6 @@ def write_mode_files(
         import matplotlib.backends.backend_agg  # noqa: F401 - imported once, before forking
         import matplotlib.colorbar  # noqa: F401
         import matplotlib.figure  # noqa: F401
-        import matplotlib.image  # noqa: F401
         import mpl_toolkits.mplot3d  # noqa: F401
     try:
         n_workers = _workers(len(jobs))

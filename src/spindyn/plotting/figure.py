@@ -24,8 +24,47 @@ VARIANT_COLOURS: tuple[str, ...] = (
 
 PNG_COMPRESS_LEVEL = 3
 """zlib level of the PNGs spindyn writes [-]: the pixels are the same at every level (PNG is
-lossless); level 3 writes a mode-shape picture in 10 ms instead of 14 ms (a Campbell diagram
-in 19 instead of 26) for files 0-6 % larger than the default level 6."""
+lossless); through Pillow (``savefig``) level 3 writes a Campbell diagram in 19 ms instead of
+26 ms at the default level 6, for a file 6 % larger."""
+
+
+def write_png(path: Any, rgba: Any, dpi: float, level: int = PNG_COMPRESS_LEVEL) -> None:
+    """Write an (h, w, 4) uint8 RGBA image (e.g. an Agg canvas' ``buffer_rgba()``) as a PNG.
+
+    Rows unfiltered (PNG filter type 0), zlib ``level``, the resolution and matplotlib's
+    "Software" text as ``savefig`` writes them. On spindyn's pictures (large flat areas) this
+    is 2.5x faster than Pillow's encoder, which tries filters row by row, and the files are
+    smaller (a mode shape: 4 ms and 83 kB against 10 ms and 89 kB at level 3).
+    """
+    import struct
+    import zlib
+
+    import matplotlib
+    import numpy as np
+
+    image = np.asarray(rgba, dtype=np.uint8)
+    height, width, _ = image.shape
+    rows = np.empty((height, 4 * width + 1), dtype=np.uint8)
+    rows[:, 0] = 0  # filter type None
+    rows[:, 1:] = image.reshape(height, -1)
+
+    def chunk(tag: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data))
+
+    per_metre = round(dpi / 0.0254)
+    software = f"Matplotlib version{matplotlib.__version__}, https://matplotlib.org/"
+    png = b"".join(
+        [
+            b"\x89PNG\r\n\x1a\n",
+            chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)),
+            chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)),
+            chunk(b"tEXt", b"Software\0" + software.encode("latin-1")),
+            chunk(b"IDAT", zlib.compress(rows.tobytes(), level)),
+            chunk(b"IEND", b""),
+        ]
+    )
+    with open(path, "wb") as file:
+        file.write(png)
 
 
 def new_figure(

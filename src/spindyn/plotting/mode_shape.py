@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from spindyn.plotting.figure import PNG_COMPRESS_LEVEL, new_figure
+from spindyn.plotting.figure import new_figure, write_png
 from spindyn.plotting.geometry import ModeShapeGeometry, mode_shape_geometry
 from spindyn.results import ModalResult
 from spindyn.system import SpinningSystem
@@ -434,8 +434,6 @@ class ModeShapeRenderer:
         geometry: ModeShapeGeometry | None = None,
     ) -> None:
         """Write mode ``index`` (or ``geometry``, labelled as mode ``index``) as a PNG."""
-        import matplotlib.image
-
         geo = geometry or mode_shape_geometry(
             self.system,
             np.asarray(self.result.require_shapes()[:, index]),
@@ -481,14 +479,7 @@ class ModeShapeRenderer:
                 self._keep_legend(legend_key, legend, ax3, elevation)
             for artist in (a for a in artists if a.axes is None):  # the title and the note
                 artist.draw(renderer)
-            matplotlib.image.imsave(
-                path,
-                canvas.buffer_rgba(),
-                format="png",
-                origin="upper",
-                dpi=fig.dpi,
-                pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL},
-            )
+            write_png(path, canvas.buffer_rgba(), fig.dpi)
         finally:
             for artist in artists:
                 artist.remove()
