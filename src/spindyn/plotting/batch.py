@@ -2,11 +2,12 @@
 
 PNGs are drawn by one ``ModeShapeRenderer`` per process: the parts every picture shares (3-D
 box, ticks, labels, colour bar, hub/shaft frame) are rendered once, with the first picture, and
-copied into each later one, so a picture after the first costs ~0.05 s instead of ~0.15 s.
+copied into each later one, so a picture after the first costs ~0.04 s instead of ~0.15 s.
 With at least ``PARALLEL_FROM`` jobs and more than one CPU, the first picture is drawn here and
-the rest by forked workers (POSIX only; elsewhere, or if forking fails, one after another),
-which inherit the system, the modes and that renderer, shared parts already drawn, through the
-fork and return nothing but the files they wrote.
+the rest by forked workers (``spindyn.processes.worker_pool``: they die with this process and
+leave Ctrl-C to it; POSIX only; elsewhere, or if forking fails, one after another), which
+inherit the system, the modes and that renderer, shared parts already drawn, through the fork
+and return nothing but the files they wrote.
 """
 
 from __future__ import annotations
@@ -14,10 +15,10 @@ from __future__ import annotations
 import multiprocessing
 import os
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
+from spindyn.processes import worker_pool
 from spindyn.results import ModalResult
 from spindyn.system import SpinningSystem
 
@@ -95,8 +96,8 @@ def write_mode_files(
                 kind, i, p = jobs[pngs[0]]
                 written[pngs[0]] = Path(_draw(kind, int(i), str(p), dpi))
             try:
-                ctx = multiprocessing.get_context("fork")
-                with ProcessPoolExecutor(max(n_workers, 2), mp_context=ctx) as pool:
+                # workers die with this process, leave Ctrl-C to it (spindyn.processes)
+                with worker_pool(max(n_workers, 2)) as pool:
                     futures = {
                         n: pool.submit(_draw, k, int(i), str(p), dpi)
                         for n, (k, i, p) in enumerate(jobs)
