@@ -2,7 +2,8 @@
 
 Animation: frames of q(t) = Re(x e^{i omega t}) for omega t = 2 pi k / n_frames, one period,
 drawn with the picture's own 3-D view and common scale (``mode_shape.draw_mode_3d``) on one
-reused figure, so a frame costs a redraw only.
+reused figure: the box, its ticks and labels and the title are drawn once and copied into
+every frame, only the moving parts are drawn on top (the pixels of a full redraw).
 
 VTK: one unstructured grid per mode (``.vtu``): every disk's fine grid as quadrilaterals at its
 height, every beam as a polyline, coordinates in metres. Point data ``displacement`` is
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,6 +24,7 @@ from spindyn.plotting.figure import new_figure
 from spindyn.plotting.geometry import ModeShapeGeometry, mode_shape_geometry
 from spindyn.plotting.mode_shape import (
     display_scale,
+    draw_in_order,
     draw_mode_3d,
     mode_title,
     setup_3d_axes,
@@ -64,15 +65,23 @@ def whirl_frames(
     scale = display_scale(geo)
     setup_3d_axes(ax, geo, scale)
     fig.suptitle(mode_title(result, index), fontsize=9, y=0.97)
+    fig.set_dpi(dpi)
+    canvas = fig.canvas
     frames = []
-    artists: list[Any] = []
+    background = None  # the box, its ticks and labels and the title: drawn once, copied
     for k in range(n_frames):
+        artists = draw_mode_3d(ax, geo, scale, geo.amplitude, 2.0 * np.pi * k / n_frames)
+        for a in artists:
+            a.set_animated(True)  # left out of canvas.draw(): drawn on top of the copy
+        if background is None:
+            canvas.draw()
+            background = canvas.copy_from_bbox(fig.bbox)
+        else:
+            canvas.restore_region(background)
+        draw_in_order(artists, canvas.get_renderer())
+        frames.append(np.asarray(canvas.buffer_rgba())[..., :3].copy())
         for a in artists:
             a.remove()
-        artists = draw_mode_3d(ax, geo, scale, geo.amplitude, 2.0 * np.pi * k / n_frames)
-        fig.set_dpi(dpi)
-        fig.canvas.draw()
-        frames.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].copy())
     return frames
 
 

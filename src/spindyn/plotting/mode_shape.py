@@ -385,6 +385,15 @@ def _legend_key(ax: Any) -> tuple[Any, ...]:
     )
 
 
+def draw_in_order(artists: list[Any], renderer: Any) -> None:
+    """Draw the artists of one Axes onto a canvas drawn before, in the order the Axes' own
+    draw would (by zorder, ties in the order added; 3-D collections projected first)."""
+    for artist in sorted(artists, key=lambda a: a.get_zorder()):
+        if hasattr(artist, "do_3d_projection"):
+            artist.do_3d_projection()
+        artist.draw(renderer)
+
+
 class ModeShapeRenderer:
     """Many modes of one system as PNGs on one reused figure, each the same picture as
     ``plot_mode_shape(...).savefig(path, dpi=dpi)``, pixel for pixel.
@@ -465,14 +474,8 @@ class ModeShapeRenderer:
             else:
                 canvas.restore_region(self._background)
             renderer = canvas.get_renderer()
-            for group in (
-                [a for a in artists if a.axes is ax3],
-                [a for a in artists if a.axes is not ax3 and a.axes is not None],
-            ):
-                for artist in sorted(group, key=lambda a: a.get_zorder()):
-                    if hasattr(artist, "do_3d_projection"):
-                        artist.do_3d_projection()
-                    artist.draw(renderer)
+            draw_in_order([a for a in artists if a.axes is ax3], renderer)
+            draw_in_order([a for a in artists if a.axes not in (ax3, None)], renderer)
             if copied_legend is not None:  # after the hub/shaft lines, as its zorder says
                 canvas.restore_region(copied_legend)
             elif legend is not None:
