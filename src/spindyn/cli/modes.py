@@ -40,7 +40,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--animate",
         action="store_true",
-        help="also write mode_NN.gif: the whirling shape over one period (~2 s per mode)",
+        help="also write mode_NN.gif: the whirling shape over one period (~0.6 s per mode)",
     )
     p.add_argument(
         "--vtk",
