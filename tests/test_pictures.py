@@ -188,7 +188,8 @@ def test_repeated_frequencies_are_noted_as_multiplicity(tiny) -> None:
 def test_the_reused_figure_draws_the_same_pixels_as_a_new_one(tiny, tmp_path: Path) -> None:
     """ModeShapeRenderer (shared parts rendered once, copied into every picture) writes the
     PNG that plot_mode_shape + savefig writes, pixel for pixel, also when the legend changes
-    (axial motion) and back, and when the frame changes (another geometry) and back."""
+    (axial motion) and back, and when the frame changes (another geometry, no hub/shaft) and
+    back."""
     import matplotlib.image
 
     from spindyn.plotting.mode_shape import ModeShapeRenderer
@@ -204,7 +205,7 @@ def test_the_reused_figure_draws_the_same_pixels_as_a_new_one(tiny, tmp_path: Pa
     )
     renderer = ModeShapeRenderer(system, result, 60)
     cases = [(0, None), (1, None), (0, axial), (1, None)]
-    cases += [(0, _hand_geometry(0.0, axial_fraction=0.6)), (2, None)]
+    cases += [(0, _hand_geometry(0.0, axial_fraction=0.6)), (0, replace(geo, beams=())), (2, None)]
     for n, (index, given) in enumerate(cases):
         renderer.write_png(tmp_path / f"r{n}.png", index, geometry=given)
         fig = plot_mode_shape(system, result, index, geometry=given)
