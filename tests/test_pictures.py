@@ -185,6 +185,50 @@ def test_repeated_frequencies_are_noted_as_multiplicity(tiny) -> None:
     assert "\u00d7" not in mode_title(repeated, 0)
 
 
+def test_the_reused_figure_draws_the_same_pixels_as_a_new_one(tiny, tmp_path: Path) -> None:
+    """ModeShapeRenderer (shared parts rendered once, copied into every picture) writes the
+    PNG that plot_mode_shape + savefig writes, pixel for pixel, also when the legend changes
+    (axial motion) and back, and when the frame changes (another geometry, no hub/shaft) and
+    back."""
+    import matplotlib.image
+
+    from spindyn.plotting.mode_shape import ModeShapeRenderer
+
+    _, _, system, _, result = tiny
+    geo = mode_shape_geometry(system, result.shapes[:, 0])
+    lift = 0.6 * geo.amplitude
+    axial = replace(
+        geo,
+        beams=tuple(
+            replace(b, displacement=b.displacement + [[0], [0], [lift]]) for b in geo.beams
+        ),
+    )
+    renderer = ModeShapeRenderer(system, result, 60)
+    cases = [(0, None), (1, None), (0, axial), (1, None)]
+    cases += [(0, _hand_geometry(0.0, axial_fraction=0.6)), (0, replace(geo, beams=())), (2, None)]
+    for n, (index, given) in enumerate(cases):
+        renderer.write_png(tmp_path / f"r{n}.png", index, geometry=given)
+        fig = plot_mode_shape(system, result, index, geometry=given)
+        fig.savefig(tmp_path / f"s{n}.png", format="png", dpi=60)
+        reused = matplotlib.image.imread(tmp_path / f"r{n}.png")
+        assert reused.shape == (288, 540, 4)
+        np.testing.assert_array_equal(reused, matplotlib.image.imread(tmp_path / f"s{n}.png"))
+
+
+def test_write_png_reads_back_with_its_pixels_and_resolution(tmp_path: Path) -> None:
+    from PIL import Image
+
+    from spindyn.plotting.figure import write_png
+
+    rgba = np.random.default_rng(1).integers(0, 256, (7, 5, 4), dtype=np.uint8)
+    write_png(tmp_path / "r.png", rgba, 90)
+    with Image.open(tmp_path / "r.png") as image:
+        assert image.mode == "RGBA" and image.size == (5, 7)
+        np.testing.assert_allclose(image.info["dpi"], (90, 90), rtol=1e-3)
+        assert image.info["Software"].startswith("Matplotlib version")
+        np.testing.assert_array_equal(np.asarray(image), rgba)
+
+
 def test_whirl_gif_has_one_period_of_changing_frames(tiny, tmp_path: Path) -> None:
     import imageio.v3 as iio
 
@@ -193,6 +237,28 @@ def test_whirl_gif_has_one_period_of_changing_frames(tiny, tmp_path: Path) -> No
     frames = iio.imread(path, index=None)
     assert frames.shape[0] == 4 and frames.shape[1] > 200
     assert np.abs(frames[0].astype(float) - frames[2].astype(float)).max() > 0
+
+
+def test_whirl_frames_are_the_pixels_of_a_full_redraw(tiny) -> None:
+    """The frames after the first draw only the moving parts onto a copy of the first's box,
+    ticks and title: each equals drawing the whole figure at that phase."""
+    from spindyn.plotting.export import whirl_frames
+    from spindyn.plotting.figure import new_figure
+    from spindyn.plotting.mode_shape import display_scale, draw_mode_3d, mode_title, setup_3d_axes
+
+    _, _, system, _, result = tiny
+    frames = whirl_frames(system, result, 1, 4, dpi=50)
+    geo = mode_shape_geometry(system, result.shapes[:, 1])
+    for k in (1, 2):
+        fig = new_figure(6.0, 4.4, layout="none")
+        ax = fig.add_axes((0.0, 0.0, 1.0, 0.9), projection="3d")
+        setup_3d_axes(ax, geo, display_scale(geo))
+        fig.suptitle(mode_title(result, 1), fontsize=9, y=0.97)
+        draw_mode_3d(ax, geo, display_scale(geo), geo.amplitude, 2.0 * np.pi * k / 4)
+        fig.set_dpi(50)
+        fig.canvas.draw()
+        full = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+        np.testing.assert_array_equal(frames[k], full)
 
 
 def test_vtu_loads_back_with_the_displacement_field(tiny, tmp_path: Path) -> None:
