@@ -129,6 +129,7 @@ class ModeTracker:
             prev = self._previous
             if prev is not None and prev[0].shape[1] and modes.n_modes:
                 prev_x, prev_mx, prev_ids, prev_kappa = prev
+                cross = herm_product(x, prev_mx)  # X^H M P: alignment and MAC from one zgemm
                 aligned = _align(
                     x,
                     mx,
@@ -137,11 +138,13 @@ class ModeTracker:
                     self.relative_gap,
                     overwrite=True,
                     eigenvalues=modes.eigenvalues,
+                    cross=cross,
                 )
                 if aligned is not None:
                     x, mx = aligned
                     modes = replace(modes, shapes=x, mass_shapes=mx, velocity_shapes=None)
-                mac = _mac(prev_x, prev_mx, x, mx)
+                masses = np.outer(_modal_masses(prev_x, prev_mx), _modal_masses(x, mx))
+                mac = np.abs(cross.T) ** 2 / masses
                 differ = prev_kappa[:, None] != kappa[None, :]
                 if np.any(differ):  # a line through 0 Hz: compare with conj(x) (eq. C.6)
                     mac = np.where(differ, _mac(prev_x, prev_mx, x.conj(), mx.conj()), mac)
@@ -216,11 +219,13 @@ def _align(
     relative_gap: float,
     overwrite: bool = False,
     eigenvalues: NDArray[np.complex128] | None = None,
+    cross: NDArray[np.complex128] | None = None,
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]] | None:
     """(X, M X) with the clusters aligned (``align_degenerate_clusters``), None if no cluster;
     ``overwrite`` rotates the columns of the given arrays in place.
 
-    Per cluster: X_c^H (M P) as one zgemm, the polar factor by SVD, two small GEMMs.
+    Per cluster: X_c^H (M P) (the cluster's rows of ``cross`` = X^H M P where given, which
+    are then rotated with it; else one zgemm), the polar factor by SVD, two small GEMMs.
     """
     # split by the complex eigenvalue: cross-coupled whirls can share Im(lambda) (eq. X.6)
     clusters = frequency_clusters(frequencies_hz, relative_gap, eigenvalues)
@@ -232,7 +237,7 @@ def _align(
         p = len(members)
         cluster = consecutive_columns(members)  # consecutive: a strided view, not a gather of rows
         xc = np.array(x[:, cluster])  # (n, p), a copy
-        overlap = herm_product(xc, prev_mx)  # (p, k_previous)
+        overlap = herm_product(xc, prev_mx) if cross is None else cross[cluster]  # (p, k_prev)
         # the p previous modes that overlap the cluster most, in their own order: then column
         # j of the aligned cluster continues the j-th of them (a tie in overlap, as between
         # the modes of identical disks, cannot reorder the lines)
@@ -241,4 +246,6 @@ def _align(
         turn = left @ right_h
         x[:, cluster] = xc @ turn
         mx[:, cluster] = mx[:, cluster] @ turn
+        if cross is not None:
+            cross[cluster] = turn.conj().T @ overlap  # (X_c U)^H M P = U^H X_c^H M P
     return x, mx
