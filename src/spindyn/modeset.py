@@ -54,6 +54,8 @@ class ModeSet:
         certification formed them (eq. S.10), so that mode identification does not multiply
         by the model again; None where not kept. Whoever changes ``shapes`` changes or drops
         them.
+    energy_signs : (k,) int8 energy sign (Krein signature) of each mode (eq. C.5), from the
+        same products; None where not computed.
     """
 
     spin_speed_rad_s: float
@@ -69,6 +71,7 @@ class ModeSet:
     attempts: tuple[Attempt, ...] = field(default=())
     mass_shapes: NDArray[np.complex128] | None = field(default=None, repr=False)
     velocity_shapes: NDArray[np.complex128] | None = field(default=None, repr=False)
+    energy_signs: NDArray[np.int8] | None = field(default=None, repr=False)
 
     @property
     def n_modes(self) -> int:
@@ -111,4 +114,5 @@ class ModeSet:
             rounding_bounds=None if self.rounding_bounds is None else self.rounding_bounds[keep],
             mass_shapes=None if self.mass_shapes is None else self.mass_shapes[:, keep],
             velocity_shapes=None if self.velocity_shapes is None else self.velocity_shapes[:, keep],
+            energy_signs=None if self.energy_signs is None else self.energy_signs[keep],
         )

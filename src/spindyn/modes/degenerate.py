@@ -16,6 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from spindyn.modes.signature import signs_of
 from spindyn.modes.stacked import herm_product, real_times
 from spindyn.modeset import ModeSet
 from spindyn.system import SpinningSystem
@@ -105,6 +106,7 @@ def resolve_degenerate_mode_sets(
     new_shapes = {i: sets[i].shapes if overwrite else sets[i].shapes.copy() for i in touched}
     new_mass = {i: owned(sets[i].mass_shapes) for i in touched}
     new_velocity = {i: owned(sets[i].velocity_shapes) for i in touched}
+    new_signs = {i: sets[i].energy_signs for i in touched}
     for clusters in by_size.values():
         x = np.stack([sets[i].shapes[:, cols] for i, cols in clusters])  # (c, n, p)
         mx, gx = _cluster_products(system, sets, clusters, x)
@@ -114,17 +116,41 @@ def resolve_degenerate_mode_sets(
             for products in (new_mass[i], new_velocity[i]):
                 if products is not None:
                     products[:, cols] = products[:, cols] @ turn
+            new_signs[i] = _signs_after(sets[i], new_signs[i], cols, new_mass[i], new_velocity[i])
     return [
         replace(
             m,
             shapes=new_shapes[i],
             mass_shapes=new_mass[i],
             velocity_shapes=new_velocity[i],
+            energy_signs=new_signs[i],
         )
         if i in new_shapes
         else m
         for i, m in enumerate(sets)
     ]
+
+
+def _signs_after(
+    modes: ModeSet,
+    signs: NDArray[np.int8] | None,
+    cols: NDArray[np.int64] | slice,
+    mass_x: NDArray[np.complex128] | None,
+    velocity_x: NDArray[np.complex128] | None,
+) -> NDArray[np.int8] | None:
+    """The energy signs (eq. C.5) with a rotated cluster's recomputed from its products, or
+    None (computed later from the shapes) where the set has no products to do it with."""
+    if signs is None or mass_x is None or velocity_x is None:
+        return None
+    out = signs.copy()
+    out[cols] = signs_of(
+        modes.eigenvalues[cols],
+        modes.shapes[:, cols],
+        mass_x[:, cols],
+        velocity_x[:, cols],
+        modes.is_rigid_body[cols],
+    )
+    return out
 
 
 def consecutive_columns(cols: NDArray[np.int64]) -> NDArray[np.int64] | slice:

@@ -29,9 +29,12 @@ def energy_signs(pencil: ParametricPencil, modes: ModeSet) -> NDArray[np.int8]:
     Parameters
     ----------
     pencil : the system (M and D(Omega) at the modes' spin speed).
-    modes : the modes (Im lambda >= 0); their ``mass_shapes`` and ``velocity_shapes`` are used
-        where present.
+    modes : the modes (Im lambda >= 0); their ``energy_signs`` where the certification kept
+        them, else from their ``mass_shapes`` and ``velocity_shapes``, else by products with
+        the pencil.
     """
+    if modes.energy_signs is not None:
+        return modes.energy_signs
     x = np.asarray(modes.shapes, dtype=complex)
     if x.shape[1] == 0:
         return np.zeros(0, dtype=np.int8)
@@ -39,9 +42,20 @@ def energy_signs(pencil: ParametricPencil, modes: ModeSet) -> NDArray[np.int8]:
         mass_x, vel_x = modes.mass_shapes, modes.velocity_shapes
     else:
         mass_x, vel_x, _ = pencil.products(modes.spin_speed_rad_s, x, stiffness=False)
+    return signs_of(modes.eigenvalues, x, mass_x, vel_x, modes.is_rigid_body)
+
+
+def signs_of(
+    eigenvalues: NDArray[np.complex128],
+    x: NDArray[np.complex128],
+    mass_x: NDArray[np.complex128],
+    velocity_x: NDArray[np.complex128],
+    is_rigid_body: NDArray[np.bool_],
+) -> NDArray[np.int8]:
+    """kappa of eq. C.5 from the shapes x and their products M x, D(Omega) x."""
     # Im(conj(x) y) = Re x Im y - Im x Re y, on real views: no conjugated copy of x
-    y = 2.0 * modes.eigenvalues * mass_x + vel_x
+    y = 2.0 * eigenvalues * mass_x + velocity_x
     value = np.einsum("ij,ij->j", x.real, y.imag) - np.einsum("ij,ij->j", x.imag, y.real)
     signs = np.where(value < 0, -1, 1).astype(np.int8)
-    signs[np.asarray(modes.is_rigid_body, dtype=bool)] = 1
+    signs[np.asarray(is_rigid_body, dtype=bool)] = 1
     return signs

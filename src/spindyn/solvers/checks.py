@@ -16,6 +16,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from spindyn.modes.signature import signs_of
 from spindyn.modeset import ModeSet
 from spindyn.pencil import ParametricPencil, real_times, scaled_residuals
 from spindyn.solvers.left_vectors import LEFT_VECTOR_MAX_DOFS, left_eigenvectors
@@ -177,6 +178,7 @@ def finalize_modes(
         complete_below_hz=complete_below_hz,
         mass_shapes=mass_x,
         velocity_shapes=vel,
+        energy_signs=signs_of(lam_all, x_all, mass_x, vel, np.arange(len(lam_all)) < n_rigid),
     )
 
 

@@ -439,8 +439,16 @@ def _fork_available() -> bool:
 
 
 def _solve_in_worker(spin_speeds_rad_s: list[float]) -> list[Any]:
+    """The speeds' (modes, verdict), the modes without D x (their energy signs are kept):
+    what the parent does not need does not go through the pipe."""
     assert _WORKER_SOLVE is not None
-    return [_WORKER_SOLVE(w) for w in spin_speeds_rad_s]
+    out = []
+    for w in spin_speeds_rad_s:
+        modes, verdict = _WORKER_SOLVE(w)
+        if modes is not None:
+            modes = replace(modes, velocity_shapes=None)
+        out.append((modes, verdict))
+    return out
 
 
 def _sweep_processes(
