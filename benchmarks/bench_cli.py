@@ -107,12 +107,13 @@ from spindyn.cli.common import load_model_arg
 from spindyn.modes.tracking import ModeTracker
 from spindyn.plotting import plot_campbell
 from spindyn.results import CsvStream
+from spindyn.solvers.sweep import sweep_modes
 mark("imports (analysis, plotting)")
 class A: model = EXAMPLE; set = []
 model = load_model_arg(A); system = model.build_system()
 mark("model load + build")
 speeds = np.linspace(0.0, 10000.0, 101)
-raw = analysis.sweep_modes(system, list(analysis.rpm_to_rad_s(speeds)), 45)
+raw = sweep_modes(system, list(analysis.rpm_to_rad_s(speeds)), 45)
 mark("sweep_modes (solver, 101 speeds, 45 modes)")
 sets = analysis.resolve_degenerate_mode_sets(system, raw)
 mark("degenerate resolution")

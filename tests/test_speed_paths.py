@@ -65,11 +65,11 @@ def test_no_earlier_batch_of_mode_sets_survives(monkeypatch, small_chunks):
     counts = []
 
     def watching(*args, **kwargs):
-        for modes in stream(*args, **kwargs):
+        for item in stream(*args, **kwargs):  # the ModeSet, named by the workers
             gc.collect()
             counts.append(sum(r() is not None for r in alive))
-            alive.append(weakref.ref(modes.shapes))
-            yield modes
+            alive.append(weakref.ref(item.modes.shapes))
+            yield item
 
     monkeypatch.setattr(analysis, "iter_sweep_modes", watching)
     system = synthesize([point_rotor()])

@@ -11,6 +11,7 @@ import functools
 from array import array
 from collections import Counter
 from collections.abc import Callable, Generator, Iterator, Sequence
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -18,12 +19,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from spindyn.errors import ModelError
-from spindyn.modes.degenerate import resolve_degenerate_mode_sets
+from spindyn.modes.degenerate import frequency_clusters, resolve_degenerate_mode_sets
 from spindyn.modes.naming import describe_mode_sets, most_frequent_label
 from spindyn.modes.signature import energy_signs
 from spindyn.modes.tracking import ModeTracker
 from spindyn.modeset import ModeSet
-from spindyn.results import CampbellResult, CsvStream, ModalResult
+from spindyn.results import CampbellResult, CsvStream, ModalResult, ModeLabel
 from spindyn.solvers.sweep import iter_sweep_modes
 from spindyn.system import SpinningSystem
 from spindyn.units import rpm_to_rad_s
@@ -84,19 +85,64 @@ def modal_results(
     """``modal_result`` for several speeds, named and booked together."""
     described = describe_mode_sets(system, mode_sets)
     return [
-        ModalResult(
-            spin_speed_rpm=float(rpm),
-            frequency_hz=modes.frequencies_hz,
-            damping_ratio=modes.damping_ratios,
-            labels=tuple(labels),
-            energy_fractions=energy.by_category,
-            residuals=modes.residuals,
-            shapes=modes.shapes if keep_shapes else None,
-            attempts=modes.attempts,
-            error_bounds=modes.error_bounds,
-        )
+        _modal_result(modes, float(rpm), energy.by_category, labels, keep_shapes)
         for modes, rpm, (energy, labels) in zip(mode_sets, spin_speeds_rpm, described, strict=True)
     ]
+
+
+def _modal_result(
+    modes: ModeSet,
+    spin_speed_rpm: float,
+    energy_fractions: NDArray[np.float64],
+    labels: Sequence[ModeLabel],
+    keep_shapes: bool,
+) -> ModalResult:
+    return ModalResult(
+        spin_speed_rpm=spin_speed_rpm,
+        frequency_hz=modes.frequencies_hz,
+        damping_ratio=modes.damping_ratios,
+        labels=tuple(labels),
+        energy_fractions=energy_fractions,
+        residuals=modes.residuals,
+        shapes=modes.shapes if keep_shapes else None,
+        attempts=modes.attempts,
+        error_bounds=modes.error_bounds,
+    )
+
+
+@dataclass(frozen=True)
+class _Named:
+    """One speed's modes, degenerate clusters resolved, and the names and energy fractions of
+    the ``reported`` ones, as the solver's worker made them (eqs. N.1, N.3)."""
+
+    modes: ModeSet
+    reported: NDArray[np.int64]
+    energy_fractions: NDArray[np.float64]
+    labels: list[ModeLabel]
+
+
+def _names_survive_alignment(
+    modes: ModeSet, labels: Sequence[ModeLabel], relative_gap: float
+) -> bool:
+    """True if the tracker's alignment (eq. N.5), which turns the modes of one cluster of
+    equal frequencies into each other, cannot have changed the names the workers gave before
+    it: every cluster's modes carry one name (identical disks). Where modes of different
+    names meet (a crossing), the set is named again after the alignment."""
+    for cluster in frequency_clusters(modes.frequencies_hz, relative_gap, modes.eigenvalues):
+        if len({labels[i].label for i in cluster.tolist()}) > 1:
+            return False
+    return True
+
+
+def _resolved_and_named(
+    system: SpinningSystem, reported: Callable[[ModeSet], NDArray[np.int64]], modes: ModeSet
+) -> _Named:
+    """``_resolved`` and the names of the modes ``reported`` picks: the per-speed part of a
+    Campbell sweep's post-processing, done where the speed was solved."""
+    resolved = _resolved(system, modes)
+    keep = reported(resolved)
+    ((energy, labels),) = describe_mode_sets(system, [resolved.subset(keep)])
+    return _Named(resolved, keep, energy.by_category, labels)
 
 
 def solve_named_modes(
@@ -121,9 +167,10 @@ def _resolved_stream(
     solver: str,
     progress: Callable[[int, int], None] | None,
     max_frequency_hz: float | None,
-) -> Generator[ModeSet, None, None]:
+    finish: Callable[[ModeSet], Any] | None = None,
+) -> Generator[Any, None, None]:
     """The streamed sweep (``iter_sweep_modes``) with each speed's degenerate clusters
-    resolved by the solver's workers (eq. N.3)."""
+    resolved by the solver's workers (eq. N.3), or ``finish`` applied there instead."""
     return iter_sweep_modes(
         system,
         list(rpm_to_rad_s(spin_speeds_rpm)),
@@ -131,7 +178,7 @@ def _resolved_stream(
         solver=solver,
         progress=progress,
         max_frequency_hz=max_frequency_hz,
-        finish=functools.partial(_resolved, system),
+        finish=functools.partial(_resolved, system) if finish is None else finish,
     )
 
 
@@ -168,19 +215,23 @@ def _streamed_batches(
     n_modes: int,
     solver: str,
     progress: Callable[[int, int], None] | None,
-    max_frequency_hz: float | None = None,
-) -> Iterator[list[ModeSet]]:
-    """The ModeSets of every speed in order, degenerate clusters resolved (by the solver's
-    workers), in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of
-    shapes, taken from the streamed sweep (``iter_sweep_modes``) as they are certified: only
-    the batch in hand and what the solver runs ahead are alive."""
+    max_frequency_hz: float | None,
+    reported: Callable[[ModeSet], NDArray[np.int64]],
+) -> Iterator[list[_Named]]:
+    """Every speed's ``_Named`` modes in order (resolved and named by the solver's workers),
+    in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes, taken
+    from the streamed sweep (``iter_sweep_modes``) as they are certified: only the batch in
+    hand and what the solver runs ahead are alive."""
     per_speed = 16 * max(system.n_dofs, 1) * max(n_modes, 1)
     size = max(1, min(POSTPROCESS_BATCH_MAX_SPEEDS, POSTPROCESS_BATCH_BYTES // per_speed))
-    stream = _resolved_stream(system, list(speeds_rpm), n_modes, solver, progress, max_frequency_hz)
+    finish = functools.partial(_resolved_and_named, system, reported)
+    stream = _resolved_stream(
+        system, list(speeds_rpm), n_modes, solver, progress, max_frequency_hz, finish
+    )
     with contextlib.closing(stream):
-        batch: list[ModeSet] = []
-        for modes in stream:
-            batch.append(modes)
+        batch: list[_Named] = []
+        for named in stream:
+            batch.append(named)
             if len(batch) == size:
                 yield batch
                 batch = []
@@ -189,8 +240,12 @@ def _streamed_batches(
 
 
 def _resolved(system: SpinningSystem, modes: ModeSet) -> ModeSet:
-    """One fresh ModeSet with its degenerate clusters resolved in place (eq. N.3)."""
-    return resolve_degenerate_mode_sets(system, [modes], overwrite=True)[0]
+    """One fresh ModeSet with its degenerate clusters resolved in place (eq. N.3), without
+    D x, which nothing after it needs (its energy signs are kept)."""
+    resolved = resolve_degenerate_mode_sets(system, [modes], overwrite=True)[0]
+    if resolved.energy_signs is None:
+        return resolved
+    return replace(resolved, velocity_shapes=None)
 
 
 class _CampbellLines:
@@ -295,17 +350,23 @@ def campbell(
     lines = _CampbellLines(keep_modal_results or keep_shapes, stream)
     try:
         done = 0
-        for batch in _streamed_batches(system, speeds, n_solved, solver, progress, band):
-            signs = [energy_signs(system, ms) for ms in batch]
-            tracked = tracker.add_many(batch, overwrite=True, signs=signs)
-            del batch
-            kept = [(ids[k], ms.subset(k)) for ids, ms in tracked for k in [reported(ms)]]
-            del tracked
-            rpm = speeds[done : done + len(kept)]
-            results = modal_results(system, [ms for _, ms in kept], list(rpm), keep_shapes)
-            for result, (ids, _) in zip(results, kept, strict=True):
-                lines.add(result, ids)
-            done += len(kept)
+        batches = _streamed_batches(system, speeds, n_solved, solver, progress, band, reported)
+        for batch in batches:
+            sets = [named.modes for named in batch]
+            signs = [energy_signs(system, ms) for ms in sets]
+            tracked = tracker.add_many(sets, overwrite=True, signs=signs)
+            del sets
+            for (ids, ms), named in zip(tracked, batch, strict=True):
+                k = named.reported
+                subset = ms.subset(k)
+                fractions, labels = named.energy_fractions, named.labels
+                if not _names_survive_alignment(subset, labels, tracker.relative_gap):
+                    ((energy, labels),) = describe_mode_sets(system, [subset])
+                    fractions = energy.by_category
+                result = _modal_result(subset, float(speeds[done]), fractions, labels, keep_shapes)
+                lines.add(result, ids[k])
+                done += 1
+            del tracked, batch
         if csv_path is not None and stream is not None:
             stream.commit()
     finally:

@@ -102,7 +102,11 @@ class ModeSet:
         return " -> ".join(a.solver for a in self.attempts) or self.solver
 
     def subset(self, keep: NDArray[np.int64]) -> ModeSet:
-        """The modes with indices ``keep``, in that order."""
+        """The modes with indices ``keep``, in that order (views of the shapes where ``keep``
+        is a range)."""
+        keep = np.asarray(keep, dtype=np.int64)
+        if len(keep) and np.all(np.diff(keep) == 1):
+            keep = slice(int(keep[0]), int(keep[-1]) + 1)  # type: ignore[assignment]
         return replace(
             self,
             eigenvalues=self.eigenvalues[keep],

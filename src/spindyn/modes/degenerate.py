@@ -98,59 +98,63 @@ def resolve_degenerate_mode_sets(
             by_size.setdefault(len(c), []).append((i, consecutive_columns(elastic[c])))
     if not by_size:
         return sets
-    touched = {i for g in by_size.values() for i, _ in g}
-
-    def owned(a: NDArray[np.complex128] | None) -> NDArray[np.complex128] | None:
-        return a if overwrite or a is None else a.copy()
-
-    new_shapes = {i: sets[i].shapes if overwrite else sets[i].shapes.copy() for i in touched}
-    new_mass = {i: owned(sets[i].mass_shapes) for i in touched}
-    new_velocity = {i: owned(sets[i].velocity_shapes) for i in touched}
-    new_signs = {i: sets[i].energy_signs for i in touched}
+    turns: dict[int, list[tuple[NDArray[np.int64] | slice, NDArray[np.complex128]]]] = {}
     for clusters in by_size.values():
         x = np.stack([sets[i].shapes[:, cols] for i, cols in clusters])  # (c, n, p)
         mx, gx = _cluster_products(system, sets, clusters, x)
         for j, (i, cols) in enumerate(clusters):
             turn = _resolved_cluster(x[j], mx[j], np.ascontiguousarray(gx[j]))
-            new_shapes[i][:, cols] = x[j] @ turn
-            for products in (new_mass[i], new_velocity[i]):
-                if products is not None:
-                    products[:, cols] = products[:, cols] @ turn
-            new_signs[i] = _signs_after(sets[i], new_signs[i], cols, new_mass[i], new_velocity[i])
-    return [
-        replace(
-            m,
-            shapes=new_shapes[i],
-            mass_shapes=new_mass[i],
-            velocity_shapes=new_velocity[i],
-            energy_signs=new_signs[i],
-        )
-        if i in new_shapes
-        else m
-        for i, m in enumerate(sets)
-    ]
+            turns.setdefault(i, []).append((cols, turn))
+    return [_rotated(m, turns[i], overwrite) if i in turns else m for i, m in enumerate(sets)]
 
 
-def _signs_after(
+def _rotated(
     modes: ModeSet,
-    signs: NDArray[np.int8] | None,
-    cols: NDArray[np.int64] | slice,
-    mass_x: NDArray[np.complex128] | None,
-    velocity_x: NDArray[np.complex128] | None,
-) -> NDArray[np.int8] | None:
-    """The energy signs (eq. C.5) with a rotated cluster's recomputed from its products, or
-    None (computed later from the shapes) where the set has no products to do it with."""
-    if signs is None or mass_x is None or velocity_x is None:
-        return None
-    out = signs.copy()
-    out[cols] = signs_of(
-        modes.eigenvalues[cols],
-        modes.shapes[:, cols],
-        mass_x[:, cols],
-        velocity_x[:, cols],
-        modes.is_rigid_body[cols],
+    turns: list[tuple[NDArray[np.int64] | slice, NDArray[np.complex128]]],
+    overwrite: bool,
+) -> ModeSet:
+    """``modes`` with each cluster's columns X_c replaced by X_c T_c, and its products M x,
+    D x and energy signs with them: all clusters by one block-diagonal GEMM per array (one
+    gather and one scatter of whole rows)."""
+    columns = np.concatenate([np.arange(modes.n_modes)[cols] for cols, _ in turns])
+    sizes = [len(np.arange(modes.n_modes)[cols]) for cols, _ in turns]
+    rotation = np.zeros((len(columns), len(columns)), dtype=complex)
+    starts = np.cumsum([0, *sizes])
+    for (_, turn), a, b in zip(turns, starts[:-1], starts[1:], strict=True):
+        rotation[a:b, a:b] = turn
+
+    def turned(array: NDArray[np.complex128] | None) -> NDArray[np.complex128] | None:
+        if array is None:
+            return None
+        out = array if overwrite else array.copy()
+        out[:, columns] = out[:, columns] @ rotation
+        return out
+
+    shapes, mass_x, velocity_x = (
+        turned(modes.shapes),
+        turned(modes.mass_shapes),
+        turned(modes.velocity_shapes),
     )
-    return out
+    assert shapes is not None
+    signs = modes.energy_signs
+    if signs is not None and mass_x is not None and velocity_x is not None:
+        signs = signs.copy()
+        signs[columns] = signs_of(
+            modes.eigenvalues[columns],
+            shapes[:, columns],
+            mass_x[:, columns],
+            velocity_x[:, columns],
+            modes.is_rigid_body[columns],
+        )
+    else:
+        signs = None  # computed later from the shapes
+    return replace(
+        modes,
+        shapes=shapes,
+        mass_shapes=mass_x,
+        velocity_shapes=velocity_x,
+        energy_signs=signs,
+    )
 
 
 def consecutive_columns(cols: NDArray[np.int64]) -> NDArray[np.int64] | slice:

@@ -24,7 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from spindyn.modes.degenerate import consecutive_columns, frequency_clusters
+from spindyn.modes.degenerate import frequency_clusters
 from spindyn.modes.stacked import herm_product, real_times
 from spindyn.modeset import ModeSet
 
@@ -224,8 +224,9 @@ def _align(
     """(X, M X) with the clusters aligned (``align_degenerate_clusters``), None if no cluster;
     ``overwrite`` rotates the columns of the given arrays in place.
 
-    Per cluster: X_c^H (M P) (the cluster's rows of ``cross`` = X^H M P where given, which
-    are then rotated with it; else one zgemm), the polar factor by SVD, two small GEMMs.
+    Per cluster: X_c^H (M P) (the cluster's rows of ``cross`` = X^H M P, one zgemm unless
+    given; its rows are rotated with the clusters), the polar factor by SVD; then all
+    clusters' columns turned by one block-diagonal GEMM.
     """
     # split by the complex eigenvalue: cross-coupled whirls can share Im(lambda) (eq. X.6)
     clusters = frequency_clusters(frequencies_hz, relative_gap, eigenvalues)
@@ -233,19 +234,25 @@ def _align(
         return None
     if not overwrite:
         x, mx = x.copy(), mx.copy()
+    if cross is None:
+        cross = herm_product(x, prev_mx)  # X^H M P (k, k_previous)
+    # every cluster's rotation in one (m, m) block-diagonal U, applied to all cluster columns
+    # at once: one gather and one scatter of whole rows instead of one per cluster
+    columns = np.concatenate(clusters)
+    rotation = np.zeros((len(columns), len(columns)), dtype=complex)
+    start = 0
     for members in clusters:
         p = len(members)
-        cluster = consecutive_columns(members)  # consecutive: a strided view, not a gather of rows
-        xc = np.array(x[:, cluster])  # (n, p), a copy
-        overlap = herm_product(xc, prev_mx) if cross is None else cross[cluster]  # (p, k_prev)
+        overlap = cross[members]  # (p, k_previous)
         # the p previous modes that overlap the cluster most, in their own order: then column
         # j of the aligned cluster continues the j-th of them (a tie in overlap, as between
         # the modes of identical disks, cannot reorder the lines)
         best = np.sort(np.argsort(-np.sum(np.abs(overlap) ** 2, axis=0))[:p])
         left, _, right_h = np.linalg.svd(overlap[:, best])
         turn = left @ right_h
-        x[:, cluster] = xc @ turn
-        mx[:, cluster] = mx[:, cluster] @ turn
-        if cross is not None:
-            cross[cluster] = turn.conj().T @ overlap  # (X_c U)^H M P = U^H X_c^H M P
+        rotation[start : start + p, start : start + p] = turn
+        cross[members] = turn.conj().T @ overlap  # (X_c U)^H M P = U^H X_c^H M P
+        start += p
+    x[:, columns] = x[:, columns] @ rotation
+    mx[:, columns] = mx[:, columns] @ rotation
     return x, mx

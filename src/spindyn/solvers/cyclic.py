@@ -353,13 +353,18 @@ def _assemble_modes(system, dec, spin_speed_rad_s, n_modes, found, rigid) -> Mod
     )
     x = real_times(basis, modes.shapes)
     turn = peak_phase(x)  # the largest entry of each shape real > 0, as in q (eq. S.10)
+    x *= turn
 
     def in_q(y: NDArray[np.complex128] | None) -> NDArray[np.complex128] | None:
-        return None if y is None else real_times(basis, y) * turn
+        if y is None:
+            return None
+        out = real_times(basis, y)
+        out *= turn
+        return out
 
     return replace(
         modes,
-        shapes=x * turn,
+        shapes=x,
         left_shapes=in_q(modes.left_shapes),
         mass_shapes=in_q(modes.mass_shapes),
         velocity_shapes=in_q(modes.velocity_shapes),

@@ -82,7 +82,8 @@ def sweep_modes(
 
 STREAM_WINDOW_BYTES = 64 * 2**20
 """Mode shapes (bytes) a streamed sweep solves ahead of the speed it hands over: the speeds
-are submitted in chunks of at most half of it, and two chunks per worker are in flight."""
+are submitted in chunks of at most a quarter of it per worker, two chunks per worker in
+flight; a model whose one speed exceeds that share has n_workers + 1 speeds in flight."""
 
 FMAX_WINDOW_MIN_SPEEDS = 64
 """Fewest speeds per window of a ``max_frequency_hz`` sweep (each window re-does the
@@ -98,8 +99,8 @@ def iter_sweep_modes(
     n_workers: int = 2,
     progress: Progress | None = None,
     max_frequency_hz: float | None = None,
-    finish: Callable[[ModeSet], ModeSet] | None = None,
-) -> Generator[ModeSet, None, None]:
+    finish: Callable[[ModeSet], Any] | None = None,
+) -> Generator[Any, None, None]:
     """The certified ModeSet of each speed [rad/s], in the order of the speeds, as soon as it
     and every speed before it are certified (eq. S.32).
 
@@ -123,8 +124,8 @@ def iter_sweep_modes(
         and the modes above it are dropped: no line starts or stops inside the band. The
         speeds are then solved in windows of at least ``FMAX_WINDOW_MIN_SPEEDS``.
     finish : applied to each speed's certified ModeSet where it was solved (in the worker),
-        e.g. the degenerate resolution of the caller's post-processing, so that it runs in
-        parallel; it gets a ModeSet no one else holds.
+        e.g. the caller's per-speed post-processing, so that it runs in parallel; it gets a
+        ModeSet no one else holds, and what it returns is yielded instead of the ModeSet.
 
     Raises
     ------
@@ -189,8 +190,8 @@ def _stream_chain(
     solver: str,
     n_workers: int,
     progress: Progress | None,
-    finish: Callable[[ModeSet], ModeSet] | None = None,
-) -> Iterator[ModeSet]:
+    finish: Callable[[ModeSet], Any] | None = None,
+) -> Iterator[Any]:
     """``iter_sweep_modes`` without a band: the first applicable path streams, the rest of
     the chain takes each speed it does not certify (``_sweep_chain`` from the next entry)."""
     request = Request(n_modes=n_modes)
@@ -202,18 +203,18 @@ def _stream_chain(
     position, path, state, before = first
     name = path.name
 
-    def one(w: float) -> tuple[ModeSet | None, Verdict | str]:
+    def one(w: float) -> tuple[Any, Verdict | str]:
         found, verdict = _checked(path, state, system, request, w)
-        if finish is not None and found is not None and not isinstance(verdict, str):
-            if verdict.ok:
-                found = finish(found)
+        if found is not None and not isinstance(verdict, str) and verdict.ok:
+            found = replace(found, attempts=(*before, Attempt(name, True, "certified")))
+            if finish is not None:
+                return finish(found), verdict
         return found, verdict
 
     solved = _solved_in_order(path, system, one, speeds, n_workers, _shape_bytes(system, n_modes))
     for i, (modes, verdict) in enumerate(solved):
         if modes is not None and not isinstance(verdict, str) and verdict.ok:
-            attempts = (*before, Attempt(name, True, "certified"))
-            yield replace(modes, attempts=attempts)
+            yield modes  # finished by ``one``
         else:
             reason = verdict if isinstance(verdict, str) else verdict.reason
             attempt = Attempt(name, False, reason)
@@ -289,7 +290,10 @@ def _solved_in_order(
         else:
             threads_pool = stack.enter_context(ThreadPoolExecutor(n_workers))
             submit = lambda c: threads_pool.submit(lambda: [one(w) for w in c])  # noqa: E731
-        ahead = 2 * n_workers
+        # two chunks a worker, unless one chunk (one speed) is already above its share of
+        # the window: then one a worker and one more, so that none waits for the caller
+        share = STREAM_WINDOW_BYTES // (2 * n_workers)
+        ahead = 2 * n_workers if chunk * per_speed <= share else n_workers + 1
         pending = deque(submit(c) for c in chunks[:ahead])
         queued = iter(chunks[ahead:])
         while pending:
@@ -439,13 +443,13 @@ def _fork_available() -> bool:
 
 
 def _solve_in_worker(spin_speeds_rad_s: list[float]) -> list[Any]:
-    """The speeds' (modes, verdict), the modes without D x (their energy signs are kept):
-    what the parent does not need does not go through the pipe."""
+    """The speeds' (modes, verdict), the modes without D x where their energy signs are
+    kept: what the parent does not need does not go through the pipe."""
     assert _WORKER_SOLVE is not None
     out = []
     for w in spin_speeds_rad_s:
         modes, verdict = _WORKER_SOLVE(w)
-        if modes is not None:
+        if isinstance(modes, ModeSet) and modes.energy_signs is not None:
             modes = replace(modes, velocity_shapes=None)
         out.append((modes, verdict))
     return out
