@@ -13,11 +13,10 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.modes.signature import signs_of
-from spindyn.modes.stacked import herm_product, real_times
+from spindyn.modes.stacked import real_times
 from spindyn.modeset import ModeSet
 from spindyn.system import SpinningSystem
 
@@ -77,73 +76,77 @@ def resolve_degenerate_mode_sets(
     relative_gap: float = DEGENERATE_RELATIVE_GAP,
     overwrite: bool = False,
 ) -> list[ModeSet]:
-    """``resolve_degenerate_modes`` for many ModeSets (speeds) at once (eq. N.3).
+    """``resolve_degenerate_modes`` for many ModeSets (speeds) (eq. N.3).
 
-    The clusters of all sets are gathered by size: M X and G1 X of all their columns (from the
-    sets' ``mass_shapes`` and ``velocity_shapes`` where they have them, else two sparse
-    products), then per cluster the small Cholesky factor, Hermitian eigenproblem and rotation.
+    Per set, the columns of all its clusters are gathered once, transposed (each cluster's
+    shapes a contiguous block of rows), with M X and G1 X (from the set's ``mass_shapes`` and
+    ``velocity_shapes`` where it has them, else two sparse products); per cluster the small
+    Cholesky factor, Hermitian eigenproblem and rotation; then scattered back once.
     ``overwrite``: the caller owns the sets' shape arrays, whose cluster columns are then
-    rotated in place (no copy of the shapes); ``mass_shapes`` and ``velocity_shapes`` are
-    rotated with them.
+    rotated in place (no copy of the shapes); ``mass_shapes``, ``velocity_shapes`` and
+    ``energy_signs`` are rotated with them.
     """
     sets = list(mode_sets)
     if system.gyroscopic_per_rad_s.nnz == 0:
         return sets
-    # (set, columns) of every cluster, grouped by cluster size
-    by_size: dict[int, list[tuple[int, NDArray[np.int64] | slice]]] = {}
-    for i, modes in enumerate(sets):
+    out = []
+    for modes in sets:
         elastic = np.flatnonzero(~modes.is_rigid_body)
         lam = modes.eigenvalues[elastic]
-        for c in frequency_clusters(modes.frequencies_hz[elastic], relative_gap, lam):
-            by_size.setdefault(len(c), []).append((i, consecutive_columns(elastic[c])))
-    if not by_size:
-        return sets
-    turns: dict[int, list[tuple[NDArray[np.int64] | slice, NDArray[np.complex128]]]] = {}
-    for clusters in by_size.values():
-        x = np.stack([sets[i].shapes[:, cols] for i, cols in clusters])  # (c, n, p)
-        mx, gx = _cluster_products(system, sets, clusters, x)
-        for j, (i, cols) in enumerate(clusters):
-            turn = _resolved_cluster(x[j], mx[j], np.ascontiguousarray(gx[j]))
-            turns.setdefault(i, []).append((cols, turn))
-    return [_rotated(m, turns[i], overwrite) if i in turns else m for i, m in enumerate(sets)]
+        clusters = [
+            elastic[c] for c in frequency_clusters(modes.frequencies_hz[elastic], relative_gap, lam)
+        ]
+        out.append(_resolved_set(system, modes, clusters, overwrite) if clusters else modes)
+    return out
 
 
-def _rotated(
+def _resolved_set(
+    system: SpinningSystem,
     modes: ModeSet,
-    turns: list[tuple[NDArray[np.int64] | slice, NDArray[np.complex128]]],
+    clusters: list[NDArray[np.int64]],
     overwrite: bool,
 ) -> ModeSet:
-    """``modes`` with each cluster's columns X_c replaced by X_c T_c, and its products M x,
-    D x and energy signs with them: all clusters by one block-diagonal GEMM per array (one
-    gather and one scatter of whole rows)."""
-    columns = np.concatenate([np.arange(modes.n_modes)[cols] for cols, _ in turns])
-    sizes = [len(np.arange(modes.n_modes)[cols]) for cols, _ in turns]
-    rotation = np.zeros((len(columns), len(columns)), dtype=complex)
-    starts = np.cumsum([0, *sizes])
-    for (_, turn), a, b in zip(turns, starts[:-1], starts[1:], strict=True):
-        rotation[a:b, a:b] = turn
+    """One set with every cluster (its columns) turned into the spin's eigenbasis (eq. N.3)."""
+    columns = np.concatenate(clusters)
+    starts = np.cumsum([0, *(len(c) for c in clusters)])
 
-    def turned(array: NDArray[np.complex128] | None) -> NDArray[np.complex128] | None:
-        if array is None:
+    def rows(array: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        return np.ascontiguousarray(array[:, columns].T)  # (m, n): a cluster is a row block
+
+    x_t = rows(modes.shapes)
+    plain = not system.damping.nnz and not any(t.role == "velocity" for t in system.speed_terms)
+    mass_t = None if modes.mass_shapes is None else rows(modes.mass_shapes)
+    velocity_t = None if modes.velocity_shapes is None else rows(modes.velocity_shapes)
+    if mass_t is None:
+        mass_t = np.ascontiguousarray(real_times(system.mass, x_t.T).T)
+    if plain and velocity_t is not None and modes.spin_speed_rad_s != 0.0:
+        gyro_t = velocity_t / modes.spin_speed_rad_s  # D = Omega G1
+    else:
+        gyro_t = np.ascontiguousarray(real_times(system.gyroscopic_per_rad_s, x_t.T).T)
+    for a, b in zip(starts[:-1], starts[1:], strict=True):
+        turn_t = _resolved_cluster(x_t[a:b], mass_t[a:b], gyro_t[a:b]).T
+        for block in (x_t, mass_t, velocity_t):
+            if block is not None:
+                block[a:b] = turn_t @ block[a:b]
+
+    def placed(array: NDArray[np.complex128] | None, new_t: NDArray[np.complex128] | None):
+        if array is None or new_t is None:
             return None
-        out = array if overwrite else array.copy()
-        out[:, columns] = out[:, columns] @ rotation
-        return out
+        target = array if overwrite else array.copy()
+        target[:, columns] = new_t.T
+        return target
 
-    shapes, mass_x, velocity_x = (
-        turned(modes.shapes),
-        turned(modes.mass_shapes),
-        turned(modes.velocity_shapes),
-    )
-    assert shapes is not None
+    shapes = placed(modes.shapes, x_t)
+    mass_x = placed(modes.mass_shapes, mass_t)
+    velocity_x = placed(modes.velocity_shapes, velocity_t)
     signs = modes.energy_signs
-    if signs is not None and mass_x is not None and velocity_x is not None:
+    if signs is not None and velocity_t is not None:
         signs = signs.copy()
         signs[columns] = signs_of(
             modes.eigenvalues[columns],
-            shapes[:, columns],
-            mass_x[:, columns],
-            velocity_x[:, columns],
+            x_t.T,
+            mass_t.T,
+            velocity_t.T,
             modes.is_rigid_body[columns],
         )
     else:
@@ -157,65 +160,22 @@ def _rotated(
     )
 
 
-def consecutive_columns(cols: NDArray[np.int64]) -> NDArray[np.int64] | slice:
-    """A cluster's columns as a slice where they are consecutive (always, for clusters of
-    sorted frequencies): a strided view instead of a gather of whole rows."""
-    if len(cols) and np.all(np.diff(cols) == 1):
-        return slice(int(cols[0]), int(cols[-1]) + 1)
-    return cols
-
-
-def _cluster_products(
-    system: SpinningSystem,
-    sets: list[ModeSet],
-    clusters: list[tuple[int, NDArray[np.int64] | slice]],
-    x: NDArray[np.complex128],
-) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-    """M X and G1 X of clusters of one size, each (c, n, p): from the products the
-    certification formed (G1 x = D x / Omega without damping), else by one sparse product
-    for all of them."""
-    n_clusters, n, p = x.shape
-
-    def product(matrix: sp.spmatrix) -> NDArray[np.complex128]:
-        flat = np.ascontiguousarray(x.transpose(1, 0, 2).reshape(n, n_clusters * p))
-        out = real_times(matrix, flat).reshape(n, n_clusters, p).transpose(1, 0, 2)
-        return np.ascontiguousarray(out)
-
-    masses = [sets[i].mass_shapes for i, _ in clusters]
-    if all(m is not None for m in masses):
-        mx = np.stack([m[:, cols] for m, (_, cols) in zip(masses, clusters, strict=True)])  # type: ignore[index]
-    else:
-        mx = product(system.mass)
-    plain = not system.damping.nnz and not any(t.role == "velocity" for t in system.speed_terms)
-    velocities = [sets[i].velocity_shapes for i, _ in clusters]
-    spins = [sets[i].spin_speed_rad_s for i, _ in clusters]
-    if plain and all(v is not None and w != 0.0 for v, w in zip(velocities, spins, strict=True)):
-        gx = np.stack(
-            [
-                v[:, cols] / w  # type: ignore[index]
-                for v, w, (_, cols) in zip(velocities, spins, clusters, strict=True)
-            ]
-        )
-    else:
-        gx = product(system.gyroscopic_per_rad_s)
-    return mx, gx
-
-
 def _resolved_cluster(
-    x: NDArray[np.complex128], mx: NDArray[np.complex128], gx: NDArray[np.complex128]
+    x_t: NDArray[np.complex128], mass_t: NDArray[np.complex128], gyro_t: NDArray[np.complex128]
 ) -> NDArray[np.complex128]:
-    """The (p, p) change of basis X -> X T of one cluster X (n, p) into the eigenbasis of
-    i X^H G1 X (eq. N.3), from X, M X and G1 X: M-orthonormalised (X L^-H; the solver's basis
-    may be skewed), each column then scaled to x^H M x = 1 with its largest entry real > 0."""
-    chol = np.linalg.cholesky(herm_product(x, mx))
+    """The (p, p) change of basis X -> X T of one cluster into the eigenbasis of i X^H G1 X
+    (eq. N.3), from X, M X and G1 X given transposed (p, n): M-orthonormalised (X L^-H; the
+    solver's basis may be skewed), each column then scaled to x^H M x = 1 with its largest
+    entry real > 0."""
+    chol = np.linalg.cholesky(x_t.conj() @ mass_t.T)
     inv_h = np.linalg.inv(chol).conj().T
-    herm = 1j * (inv_h.conj().T @ herm_product(x, gx) @ inv_h)
+    herm = 1j * (inv_h.conj().T @ (x_t.conj() @ gyro_t.T) @ inv_h)
     _, rotation = np.linalg.eigh(0.5 * (herm + herm.conj().T))
     turn = inv_h @ rotation
-    new, new_m = x @ turn, mx @ turn
-    modal_mass = np.einsum("nq,nq->q", new.real, new_m.real) + np.einsum(
-        "nq,nq->q", new.imag, new_m.imag
+    new_t, new_m_t = turn.T @ x_t, turn.T @ mass_t
+    modal_mass = np.einsum("qn,qn->q", new_t.real, new_m_t.real) + np.einsum(
+        "qn,qn->q", new_t.imag, new_m_t.imag
     )
     scale = 1.0 / np.sqrt(np.where(modal_mass > 0, modal_mass, 1.0))
-    peak = new[np.argmax(np.abs(new), axis=0), np.arange(new.shape[1])]
+    peak = new_t[np.arange(new_t.shape[0]), np.argmax(np.abs(new_t), axis=1)]
     return turn * (scale * np.abs(peak) / np.where(peak == 0, 1.0, peak))[None, :]

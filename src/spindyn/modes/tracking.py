@@ -225,8 +225,8 @@ def _align(
     ``overwrite`` rotates the columns of the given arrays in place.
 
     Per cluster: X_c^H (M P) (the cluster's rows of ``cross`` = X^H M P, one zgemm unless
-    given; its rows are rotated with the clusters), the polar factor by SVD; then all
-    clusters' columns turned by one block-diagonal GEMM.
+    given; its rows are rotated with the clusters), the polar factor by SVD and a small GEMM
+    on the cluster's columns, gathered once for all clusters as contiguous rows.
     """
     # split by the complex eigenvalue: cross-coupled whirls can share Im(lambda) (eq. X.6)
     clusters = frequency_clusters(frequencies_hz, relative_gap, eigenvalues)
@@ -236,10 +236,11 @@ def _align(
         x, mx = x.copy(), mx.copy()
     if cross is None:
         cross = herm_product(x, prev_mx)  # X^H M P (k, k_previous)
-    # every cluster's rotation in one (m, m) block-diagonal U, applied to all cluster columns
-    # at once: one gather and one scatter of whole rows instead of one per cluster
+    # all clusters' columns gathered once, transposed (a cluster is a contiguous row block),
+    # turned cluster by cluster and scattered back once
     columns = np.concatenate(clusters)
-    rotation = np.zeros((len(columns), len(columns)), dtype=complex)
+    x_t = np.ascontiguousarray(x[:, columns].T)
+    mx_t = np.ascontiguousarray(mx[:, columns].T)
     start = 0
     for members in clusters:
         p = len(members)
@@ -249,10 +250,12 @@ def _align(
         # the modes of identical disks, cannot reorder the lines)
         best = np.sort(np.argsort(-np.sum(np.abs(overlap) ** 2, axis=0))[:p])
         left, _, right_h = np.linalg.svd(overlap[:, best])
-        turn = left @ right_h
-        rotation[start : start + p, start : start + p] = turn
-        cross[members] = turn.conj().T @ overlap  # (X_c U)^H M P = U^H X_c^H M P
+        turn_t = (left @ right_h).T
+        rows = slice(start, start + p)
+        x_t[rows] = turn_t @ x_t[rows]
+        mx_t[rows] = turn_t @ mx_t[rows]
+        cross[members] = turn_t.conj() @ overlap  # (X_c U)^H M P = U^H X_c^H M P
         start += p
-    x[:, columns] = x[:, columns] @ rotation
-    mx[:, columns] = mx[:, columns] @ rotation
+    x[:, columns] = x_t.T
+    mx[:, columns] = mx_t.T
     return x, mx
