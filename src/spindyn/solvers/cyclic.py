@@ -25,7 +25,7 @@ from spindyn.pencil import real_times
 from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.checks import RIGID_BODY_FREQUENCY_HZ, finalize_modes, peak_phase
 from spindyn.solvers.cyclic_batch import small_problem, solve_small_blocks, stack_key
-from spindyn.solvers.cyclic_whirl import whirl_modes
+from spindyn.solvers.cyclic_whirl import WhirlHalf, whirl_half, whirl_modes
 from spindyn.solvers.harmonic import (
     BOUND_MARGIN,
     DENSE_BLOCK_MAX_DOFS,
@@ -115,13 +115,20 @@ def skew_gyroscopic_modes(
 
 
 def _block_modes(
-    block: HarmonicBlock, spin_speed_rad_s: float, n_modes: int, conservative: bool
+    block: HarmonicBlock,
+    spin_speed_rad_s: float,
+    n_modes: int,
+    conservative: bool,
+    half: WhirlHalf | None = None,
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.float64]]:
-    """Lowest oscillatory (lambda, shapes) and rigid-body shapes of one block, in SI units."""
+    """Lowest oscillatory (lambda, shapes) and rigid-body shapes of one block, in SI units;
+    ``half``: the block's whirl half (eq. S.21), used where it is conservative."""
     w, scaled = block.weights, block.scaled
     limit = 2.0 * np.pi * RIGID_BODY_FREQUENCY_HZ
-    if conservative and block.whirl is not None and block.disk < 0:
-        whirl = whirl_modes(block.whirl, spin_speed_rad_s, n_modes)
+    if half is None and block.disk < 0:
+        half = block.whirl
+    if conservative and half is not None:
+        whirl = whirl_modes(half, spin_speed_rad_s, n_modes)
         if whirl is not None and whirl[0][0] >= limit:
             return (1j * whirl[0]).astype(complex), whirl[1] / w[:, None], np.zeros((block.size, 0))
     if block.size <= DENSE_BLOCK_MAX_DOFS:
@@ -159,6 +166,35 @@ def _block_modes(
         lam, shapes, rigid = found.eigenvalues[keep], found.shapes[:, keep], found.rigid_shapes
     lam, shapes = lam[:n_modes], shapes[:, :n_modes]
     return lam, shapes / w[:, None], rigid / w[:, None]
+
+
+def disk_whirl_half(dec: HarmonicDecomposition, index: int) -> WhirlHalf | None:
+    """The whirl half of single-disk block ``index`` (harmonic 1 <= k < n/2: its (cos_k,
+    sin_k) parts of every ring-kind group are the quarter-turn pairs, eq. S.21), made on first
+    use and kept in ``dec.whirl_halves``; None if the block does not commute with the turn."""
+    block = dec.blocks[index]
+    if block.whirl is not None:
+        return block.whirl
+    twin = block.twin
+    if twin in dec.whirl_halves:
+        return dec.whirl_halves[twin]
+    half = None
+    disk = dec.disks[block.disk] if block.disk >= 0 else None
+    n = 0 if disk is None else disk.fourier.shape[0]
+    if disk is not None and 1 <= block.harmonic and 2 * block.harmonic < n:
+        where = np.full(dec.n_dofs, -1, dtype=np.int64)
+        where[disk.coordinates.ravel()] = np.arange(disk.coordinates.size)
+        local = where[block.coordinates]  # group * n + part of each coordinate
+        if np.all(local >= 0):
+            part = local % n
+            position = {int(c): i for i, c in enumerate(local.tolist())}
+            first = np.flatnonzero(part % 2 == 1)  # cos_k parts (2k - 1); sin_k is part + 1
+            second = np.array([position.get(int(local[i]) + 1, -1) for i in first], np.int64)
+            if len(first) and np.all(second >= 0):
+                family = np.full(len(first), 2, dtype=np.int64)
+                half = whirl_half(dec.blocks[twin].scaled, first, second, family)
+    dec.whirl_halves[twin] = half
+    return half
 
 
 def solve_cyclic(
@@ -265,7 +301,9 @@ def _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral):
             solved.append((t, ((1j * ritz.omega_rad_s).astype(complex), shapes, no_rigid)))
         else:
             i += 1
-            solved.append((t, _block_modes(block, spin_speed_rad_s, n_modes, block.conservative)))
+            half = disk_whirl_half(dec, t) if block.disk >= 0 and block.conservative else None
+            modes_t = _block_modes(block, spin_speed_rad_s, n_modes, block.conservative, half)
+            solved.append((t, modes_t))
         for u, (lam, shapes, phi) in solved:
             for b in members[u]:
                 found.append((lam, b, shapes))

@@ -295,6 +295,8 @@ def _solved_in_order(
         share = STREAM_WINDOW_BYTES // (2 * n_workers)
         ahead = 2 * n_workers if chunk * per_speed <= share else n_workers + 1
         pending = deque(submit(c) for c in chunks[:ahead])
+        # a caller that stops early (an error, Ctrl-C) waits for no speed not yet started
+        stack.callback(lambda: [future.cancel() for future in pending])
         queued = iter(chunks[ahead:])
         while pending:
             results = pending.popleft().result()

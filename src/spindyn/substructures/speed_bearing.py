@@ -19,16 +19,19 @@ table holds its end values (``hold_ends``, eq. X.10).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import PchipInterpolator
 
 from spindyn.errors import ModelError
 from spindyn.pencil import SpeedTerm
 from spindyn.substructures.base import Substructure
 from spindyn.substructures.bearing import build_coupled_bearing, entry_pattern
+
+if TYPE_CHECKING:
+    from scipy.interpolate import PchipInterpolator
 
 SPEED_MATCH_RAD_S = 1e-9
 """Speeds within this of a table end count as inside the table [rad/s]."""
@@ -80,6 +83,8 @@ class TableCoefficient:
 
     def __post_init__(self) -> None:
         if self.speeds_rad_s.size > 1:
+            from scipy.interpolate import PchipInterpolator  # only models with speed tables
+
             object.__setattr__(self, "_interp", PchipInterpolator(self.speeds_rad_s, self.values))
 
     def value(self, spin_speed_rad_s: float) -> float:
