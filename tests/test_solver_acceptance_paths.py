@@ -61,34 +61,10 @@ def solved(case: str, solver: str):
         return exc
 
 
-def xfail(reason: str):
-    return pytest.mark.xfail(strict=True, reason=reason)
-
-
-DAMPED_AT_REST = (
-    "damped bearings at 0 rpm, solver sparse/reduced: refused (exit 1, not a wrong answer): "
-    "the degenerate whirl pair at 493.7 Hz of the damped model has a rounding bound of "
-    "2.3e-5 > 1e-5 on these paths' shapes, and dense (its chain's next path) a first-order "
-    "residual bound of 4.7e-4 that no second path confirms; cyclic and auto certify it"
-)
-
-REDUCED_LABEL = (
-    "solver='reduced': the first (and only) Attempt is named 'sparse' although the chain ran "
-    "the 'reduced' path: reduced._from_full labels its full-model solves 'sparse' and "
-    "sweep.accept records modes.solver, so ModeSet.path never says 'reduced' for them"
-)
-
-
 def eigen_params():
-    marks = {
-        ("damped", "sparse"): DAMPED_AT_REST,
-        ("damped", "reduced"): DAMPED_AT_REST,
-    }
-    return [
-        pytest.param(c, s, id=f"{c}-{s}", marks=[xfail(marks[(c, s)])] if (c, s) in marks else [])
-        for c in CASES
-        for s in SOLVERS
-    ]
+    # damped-sparse and damped-reduced were refused at rest until the left eigenvectors of
+    # the degenerate whirl pair were made dual to the right ones (checks._dual_in_clusters)
+    return [pytest.param(c, s, id=f"{c}-{s}") for c in CASES for s in SOLVERS]
 
 
 @pytest.mark.parametrize(("case", "solver"), eigen_params())
@@ -116,12 +92,8 @@ def test_certified_and_equal_to_dense_and_qz(case, solver):
 
 
 def path_params():
-    marks = {(c, "reduced"): REDUCED_LABEL for c in ("damped",)}
-    return [
-        pytest.param(c, s, id=f"{c}-{s}", marks=[xfail(marks[(c, s)])] if (c, s) in marks else [])
-        for c in CASES
-        for s in SOLVERS
-    ]
+    # the streamed sweep records the path that ran ('reduced'), not modes.solver ('sparse')
+    return [pytest.param(c, s, id=f"{c}-{s}") for c in CASES for s in SOLVERS]
 
 
 @pytest.mark.parametrize(("case", "solver"), path_params())

@@ -82,7 +82,7 @@ def test_no_earlier_batch_of_mode_sets_survives(monkeypatch, small_chunks):
 def test_streamed_sweep_runs_ahead_by_a_bounded_window(monkeypatch):
     """The workers run ahead of the caller by at most two chunks per worker of at most
     STREAM_WINDOW_BYTES / (4 n_workers) each; the ModeSets come in the order of the speeds and
-    equal the ones of the list sweep."""
+    agree with the ones of the list sweep within their certified bounds."""
     from factories import small_spindle
     from spindyn.solvers import sweep
 
@@ -106,7 +106,10 @@ def test_streamed_sweep_runs_ahead_by_a_bounded_window(monkeypatch):
     listed = sweep.sweep_modes(system, speeds[:5], 8, n_workers=1, solver="sparse")
     again = list(sweep.iter_sweep_modes(system, speeds[:5], 8, n_workers=2, solver="sparse"))
     for a, b in zip(listed, again, strict=True):
-        np.testing.assert_allclose(a.frequencies_hz, b.frequencies_hz, rtol=1e-12)
+        # the same certified eigenvalues: within the two runs' error bounds (eq. S.28; the
+        # threads may round differently, a degenerate pair by ~1e-11)
+        bound_hz = (a.error_bounds + b.error_bounds) * np.abs(a.eigenvalues) / (2 * np.pi)
+        assert np.all(np.abs(a.frequencies_hz - b.frequencies_hz) <= bound_hz)
 
 
 def test_memory_is_flat_in_the_number_of_speeds(tmp_path, small_chunks):

@@ -154,3 +154,23 @@ def test_tilt_whirl_turns_the_same_way_as_translation(x_tx, x_ty, expected):
     forward, backward = whirl_amplitudes(system, _shape(system, u=1.0, v=-0.5j))
     assert whirl_direction(float(forward[0]), float(backward[0])) == "f"
     assert forward[0] / backward[0] == pytest.approx((1.5 / 0.5) ** 2)
+
+
+def test_a_degenerate_cluster_through_0_hz_keeps_its_lines_whatever_its_basis():
+    """Three identical disks' backward waves cross 0 Hz together (eq. C.6): the kept member
+    becomes conj(x), and the solver may return any basis of the cluster. The alignment (eq.
+    N.5) must compare the cluster with the previous modes as conj(X): compared as X, the
+    overlaps are ~0, the polar factor is arbitrary and the lines split into new ones (the
+    example's B(0,4)b did so with a multi-threaded BLAS)."""
+    rng = np.random.default_rng(7)
+    n = 12
+    prev = np.linalg.qr(rng.standard_normal((n, 3)) + 1j * rng.standard_normal((n, 3)))[0]
+    mixing = np.linalg.qr(rng.standard_normal((3, 3)) + 1j * rng.standard_normal((3, 3)))[0]
+    before = _mode_set([150.0] * 3, prev)
+    after = _mode_set([30.0] * 3, prev.conj() @ mixing)  # any basis of the conj cluster
+    plus, minus = np.ones(3, np.int8), -np.ones(3, np.int8)
+    tracks, aligned = track_modes(np.eye(n), [before, after], signs=[plus, minus])
+    np.testing.assert_array_equal(tracks[1], tracks[0])
+    # each aligned mode is the conjugate of the previous one of its line (MAC 1)
+    overlap = np.abs(aligned[1].shapes.T @ prev) ** 2  # |conj(x_j)^H p_i|^2
+    np.testing.assert_allclose(np.diag(overlap), 1.0, atol=1e-12)

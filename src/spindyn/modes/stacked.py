@@ -46,6 +46,8 @@ class StackedParts:
     whirl_x, whirl_y, whirl_weight : rows of the (x, y) whirl pairs of the rotating non-disk
         parts and their weights (mean of the two mass diagonals), eq. N.2.
     disks : (disk substructure, its rows) of every disk.
+    part_rows : (first row, end row, category index) of every part.
+    kind_rows : the rows of each kind group.
     """
 
     transformation: sp.csr_matrix
@@ -56,6 +58,8 @@ class StackedParts:
     whirl_y: NDArray[np.int64]
     whirl_weight: NDArray[np.float64]
     disks: tuple[tuple[DiskSubstructure, slice], ...]
+    part_rows: tuple[tuple[int, int, int], ...] = ()
+    kind_rows: tuple[NDArray[np.int64], ...] = ()
 
     @property
     def n_local(self) -> int:
@@ -74,18 +78,22 @@ class StackedParts:
         n = self.n_local
         xf = np.ascontiguousarray(x, dtype=complex).view(np.float64)  # (n, 2k): re, im, ...
         yf = (self.operator @ xf).reshape(3, n, -1)
+        # sums over rows of Re(conj(x) y) = x_re y_re + x_im y_im, part by part (contiguous
+        # rows, streamed by einsum: no (n, 2k) temporary), the (re, im) pairs added after
+        kinetic = np.zeros((self.by_category.shape[0], xf.shape[1]))
+        strain = np.zeros_like(kinetic)
+        for start, stop, category in self.part_rows:
+            rows = slice(start, stop)
+            kinetic[category] += np.einsum("ij,ij->j", xf[rows], yf[0, rows])
+            strain[category] += np.einsum("ij,ij->j", xf[rows], yf[1, rows])
+        kinds = np.zeros((len(self.kind_rows), xf.shape[1]))
+        for g, rows_g in enumerate(self.kind_rows):
+            kinds[g] = np.einsum("ij,ij->j", xf[rows_g], yf[2, rows_g])
 
-        def grouped(indicator: sp.csr_matrix, y: NDArray[np.float64]) -> NDArray[np.float64]:
-            # sum over the group's rows of Re(conj(x) y) = x_re y_re + x_im y_im: the
-            # indicator sums rows first, the (re, im) column pairs are added after
-            summed = np.asarray(indicator @ (xf * y))
+        def pairs(summed: NDArray[np.float64]) -> NDArray[np.float64]:
             return summed.reshape(summed.shape[0], -1, 2).sum(axis=2)
 
-        return (
-            grouped(self.by_category, yf[0]),
-            grouped(self.by_category, yf[1]),
-            grouped(self.by_kind_group, yf[2]),
-        )
+        return pairs(kinetic), pairs(strain), pairs(kinds)
 
     def whirl_amplitudes(
         self, x: NDArray[np.complex128]
@@ -197,4 +205,9 @@ def _build(system: SpinningSystem) -> StackedParts:
         whirl_y=cat(wy).astype(np.int64),
         whirl_weight=cat(ww).astype(float),
         disks=tuple(disks),
+        part_rows=tuple(
+            (off, off + sub.n_dofs, CATEGORIES.index(sub.category))
+            for sub, off in zip(subs, offsets, strict=True)
+        ),
+        kind_rows=tuple(np.sort(r) for r in g_rows),
     )

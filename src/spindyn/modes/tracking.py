@@ -130,6 +130,9 @@ class ModeTracker:
             if prev is not None and prev[0].shape[1] and modes.n_modes:
                 prev_x, prev_mx, prev_ids, prev_kappa = prev
                 cross = herm_product(x, prev_mx)  # X^H M P: alignment and MAC from one zgemm
+                differ = prev_kappa[:, None] != kappa[None, :]
+                # a line through 0 Hz continues as conj(x) (eq. C.6): X^T M P as well
+                mirrored = herm_product(x.conj(), prev_mx) if np.any(differ) else None
                 aligned = _align(
                     x,
                     mx,
@@ -139,15 +142,15 @@ class ModeTracker:
                     overwrite=True,
                     eigenvalues=modes.eigenvalues,
                     cross=cross,
+                    mirrored=mirrored,
                 )
                 if aligned is not None:
                     x, mx = aligned
                     modes = replace(modes, shapes=x, mass_shapes=mx, velocity_shapes=None)
                 masses = np.outer(_modal_masses(prev_x, prev_mx), _modal_masses(x, mx))
                 mac = np.abs(cross.T) ** 2 / masses
-                differ = prev_kappa[:, None] != kappa[None, :]
-                if np.any(differ):  # a line through 0 Hz: compare with conj(x) (eq. C.6)
-                    mac = np.where(differ, _mac(prev_x, prev_mx, x.conj(), mx.conj()), mac)
+                if mirrored is not None:
+                    mac = np.where(differ, np.abs(mirrored.T) ** 2 / masses, mac)
                 rows, cols = linear_sum_assignment(-mac)
                 good = mac[rows, cols] >= self.mac_threshold
                 ids[cols[good]] = prev_ids[rows[good]]
@@ -220,13 +223,17 @@ def _align(
     overwrite: bool = False,
     eigenvalues: NDArray[np.complex128] | None = None,
     cross: NDArray[np.complex128] | None = None,
+    mirrored: NDArray[np.complex128] | None = None,
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]] | None:
     """(X, M X) with the clusters aligned (``align_degenerate_clusters``), None if no cluster;
     ``overwrite`` rotates the columns of the given arrays in place.
 
     Per cluster: X_c^H (M P) (the cluster's rows of ``cross`` = X^H M P, one zgemm unless
     given; its rows are rotated with the clusters), the polar factor by SVD and a small GEMM
-    on the cluster's columns, gathered once for all clusters as contiguous rows.
+    on the cluster's columns, gathered once for all clusters as contiguous rows. With
+    ``mirrored`` = X^T M P (modes whose branch went through 0 Hz continue as conj(x), eq. C.6)
+    a cluster that overlaps the previous modes more as conj(X_c) is aligned as such:
+    conj(X_c) V ~ P, X_c <- X_c conj(V).
     """
     # split by the complex eigenvalue: cross-coupled whirls can share Im(lambda) (eq. X.6)
     clusters = frequency_clusters(frequencies_hz, relative_gap, eigenvalues)
@@ -245,16 +252,25 @@ def _align(
     for members in clusters:
         p = len(members)
         overlap = cross[members]  # (p, k_previous)
+        flipped = mirrored is not None and np.linalg.norm(mirrored[members]) > np.linalg.norm(
+            overlap
+        )
+        matched = mirrored[members] if flipped else overlap  # type: ignore[index]
         # the p previous modes that overlap the cluster most, in their own order: then column
         # j of the aligned cluster continues the j-th of them (a tie in overlap, as between
         # the modes of identical disks, cannot reorder the lines)
-        best = np.sort(np.argsort(-np.sum(np.abs(overlap) ** 2, axis=0))[:p])
-        left, _, right_h = np.linalg.svd(overlap[:, best])
-        turn_t = (left @ right_h).T
+        best = np.sort(np.argsort(-np.sum(np.abs(matched) ** 2, axis=0))[:p])
+        left, _, right_h = np.linalg.svd(matched[:, best])
+        turn = left @ right_h
+        if flipped:
+            turn = turn.conj()  # conj(X_c) V ~ P  <=>  X_c conj(V) ~ conj(P)
+        turn_t = turn.T
         rows = slice(start, start + p)
         x_t[rows] = turn_t @ x_t[rows]
         mx_t[rows] = turn_t @ mx_t[rows]
         cross[members] = turn_t.conj() @ overlap  # (X_c U)^H M P = U^H X_c^H M P
+        if mirrored is not None:
+            mirrored[members] = turn_t @ mirrored[members]  # (X_c U)^T M P = U^T X_c^T M P
         start += p
     x[:, columns] = x_t.T
     mx[:, columns] = mx_t.T

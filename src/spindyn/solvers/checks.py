@@ -154,6 +154,8 @@ def finalize_modes(
                 left_eigenvectors(system, spin_speed_rad_s, lam_all[n_rigid:], x_all[:, n_rigid:]),
             ]
         )
+    if y_all is not None and not conservative:
+        y_all = _dual_in_clusters(lam_all, y_all, 2.0 * lam_all * mass_x + vel, n_rigid)
     residuals = scaled_residuals(system.jacobi_weights, lam_all, x_all, mass_x, vel, stiff)
     rounding, from_residual = error_bounds(
         system,
@@ -180,6 +182,44 @@ def finalize_modes(
         velocity_shapes=vel,
         energy_signs=signs_of(lam_all, x_all, mass_x, vel, np.arange(len(lam_all)) < n_rigid),
     )
+
+
+LEFT_CLUSTER_RELATIVE_GAP = 1e-6
+"""Eigenvalues closer than this (relative) share a left eigenspace whose basis is made dual
+to the right one (``_dual_in_clusters``)."""
+
+
+def _dual_in_clusters(
+    lam: NDArray[np.complex128],
+    left: NDArray[np.complex128],
+    derivative_x: NDArray[np.complex128],
+    n_rigid: int,
+) -> NDArray[np.complex128]:
+    """Left eigenvectors of every cluster of (numerically) equal eigenvalues made dual to
+    the right ones, Y_c^H P'(lambda) X_c = I (eq. S.29): a semisimple multiple eigenvalue
+    (an isotropic damped rotor at rest) has a left eigenspace, and inverse iteration returns
+    some basis of it, whose vector may be nearly orthogonal to P'(lambda) x of its own column
+    (then the first-order bound of eq. S.28 divides by ~0). ``derivative_x``: P'(lambda) x =
+    (2 lambda M + D) x per column."""
+    out = left
+    start = n_rigid
+    n = len(lam)
+    while start < n:
+        stop = start + 1
+        scale = max(abs(lam[start]), 1e-300)
+        while stop < n and abs(lam[stop] - lam[start]) <= LEFT_CLUSTER_RELATIVE_GAP * scale:
+            stop += 1
+        if stop - start > 1:
+            if out is left:
+                out = left.copy()
+            cols = slice(start, stop)
+            gram = out[:, cols].conj().T @ derivative_x[:, cols]  # Y_c^H P' X_c
+            try:
+                out[:, cols] = out[:, cols] @ np.linalg.inv(gram).conj().T
+            except np.linalg.LinAlgError:
+                pass  # a defective cluster: the bound stays pessimistic and says so
+        start = stop
+    return out
 
 
 def _on_axis(
