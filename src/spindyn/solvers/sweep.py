@@ -16,7 +16,7 @@ import math
 import multiprocessing
 from collections import deque
 from collections.abc import Callable, Generator, Iterator, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor, as_completed
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import replace
 from typing import Any
 
@@ -418,26 +418,16 @@ def _run(
     n_workers: int,
     done: Callable[[int, ModeSet | None, Verdict | str], None],
 ) -> None:
-    """Solve and certify ``pending`` speeds with one path, as the path parallelises."""
+    """Solve and certify ``pending`` speeds with one path, as the path parallelises (the
+    scheduling of ``_solved_in_order``)."""
 
     def one(w: float) -> tuple[ModeSet | None, Verdict | str]:
         return _checked(path, state, system, request, w)
 
-    how = path.parallelism(system)
-    if how == "processes" and n_workers >= 2 and _fork_available():
-        if len(pending) >= PROCESS_MIN_SPEEDS_PER_WORKER * n_workers:
-            _sweep_processes(one, speeds, pending, n_workers, done)
-            return
-    if how == "threads" and n_workers >= 2 and len(pending) > 1:
-        with blas_threads(1), ThreadPoolExecutor(n_workers) as pool:
-            futures = {pool.submit(one, speeds[i]): i for i in pending}
-            for future in as_completed(futures):
-                done(futures[future], *future.result())
-        return
-    # small cyclic blocks: multi-threaded BLAS only adds overhead on them
-    with blas_threads(1 if how == "processes" else None):
-        for i in pending:
-            done(i, *one(speeds[i]))
+    per_speed = _shape_bytes(system, request.n_modes)
+    solved = _solved_in_order(path, system, one, [speeds[i] for i in pending], n_workers, per_speed)
+    for i, result in zip(pending, solved, strict=True):
+        done(i, *result)
 
 
 def _fork_available() -> bool:
@@ -455,34 +445,3 @@ def _solve_in_worker(spin_speeds_rad_s: list[float]) -> list[Any]:
             modes = replace(modes, velocity_shapes=None)
         out.append((modes, verdict))
     return out
-
-
-def _sweep_processes(
-    one: Callable[[float], Any],
-    speeds: list[float],
-    pending: list[int],
-    n_workers: int,
-    done: Callable[..., None],
-) -> None:
-    """Speeds shared out to ``n_workers`` forked processes, one BLAS thread each (eq. S.22).
-
-    Small cyclic blocks are Python- and GIL-bound, so threads do not run them in parallel;
-    forked processes inherit the assembled system and its harmonic decomposition without
-    copying, solve contiguous chunks of speeds and return pickled ModeSets.
-    """
-    global _WORKER_SOLVE
-    _WORKER_SOLVE = one
-    n_chunks = min(len(pending), PROCESS_CHUNKS_PER_WORKER * n_workers)
-    bounds = np.linspace(0, len(pending), n_chunks + 1).round().astype(int)
-    chunks = [pending[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
-    try:
-        # workers die with the parent and are stopped on any exit (spindyn.processes)
-        with blas_threads(1), worker_pool(n_workers) as pool:
-            futures = {
-                pool.submit(_solve_in_worker, [speeds[i] for i in chunk]): chunk for chunk in chunks
-            }
-            for future in as_completed(futures):
-                for i, result in zip(futures[future], future.result(), strict=True):
-                    done(i, *result)
-    finally:
-        _WORKER_SOLVE = None
