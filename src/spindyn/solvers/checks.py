@@ -16,6 +16,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from spindyn.modes.degenerate import frequency_clusters
 from spindyn.modes.signature import signs_of
 from spindyn.modeset import ModeSet
 from spindyn.pencil import ParametricPencil, real_times, scaled_residuals
@@ -201,24 +202,16 @@ def _dual_in_clusters(
     some basis of it, whose vector may be nearly orthogonal to P'(lambda) x of its own column
     (then the first-order bound of eq. S.28 divides by ~0). ``derivative_x``: P'(lambda) x =
     (2 lambda M + D) x per column."""
-    out = left
-    start = n_rigid
-    n = len(lam)
-    while start < n:
-        stop = start + 1
-        scale = max(abs(lam[start]), 1e-300)
-        while stop < n and abs(lam[stop] - lam[start]) <= LEFT_CLUSTER_RELATIVE_GAP * scale:
-            stop += 1
-        if stop - start > 1:
-            if out is left:
-                out = left.copy()
-            cols = slice(start, stop)
-            gram = out[:, cols].conj().T @ derivative_x[:, cols]  # Y_c^H P' X_c
-            try:
-                out[:, cols] = out[:, cols] @ np.linalg.inv(gram).conj().T
-            except np.linalg.LinAlgError:
-                pass  # a defective cluster: the bound stays pessimistic and says so
-        start = stop
+    out = left.copy()
+    lam_osc = lam[n_rigid:]
+    frequencies_hz = np.abs(lam_osc.imag) / (2.0 * np.pi)
+    for members in frequency_clusters(frequencies_hz, LEFT_CLUSTER_RELATIVE_GAP, lam_osc):
+        cols = n_rigid + members
+        gram = out[:, cols].conj().T @ derivative_x[:, cols]  # Y_c^H P' X_c
+        try:
+            out[:, cols] = out[:, cols] @ np.linalg.inv(gram).conj().T
+        except np.linalg.LinAlgError:
+            pass  # a defective cluster: the bound stays pessimistic and says so
     return out
 
 
