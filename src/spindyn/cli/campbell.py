@@ -10,6 +10,8 @@ from typing import Any
 from spindyn.cli.common import (
     add_fmax,
     add_model_arguments,
+    add_progress,
+    add_speed_range,
     check_resources,
     fmax_hz,
     json_ready,
@@ -26,11 +28,7 @@ def register(sub: Any) -> None:
     p = sub.add_parser("campbell", help="Campbell diagram over a speed range")
     add_model_arguments(p, 20)
     add_fmax(p)
-    p.add_argument(
-        "--rpm",
-        metavar="START:STOP:COUNT",
-        help="speeds [rpm] (default: the model's [speed_range])",
-    )
+    add_speed_range(p)
     p.add_argument(
         "--measured", metavar="FILE", help="CSV of measured points: speed_rpm, freq_hz[, label]"
     )
@@ -45,12 +43,7 @@ def register(sub: Any) -> None:
         action="store_true",
         help="mark the critical speeds (0 Hz and 1x-4x crossings, as 'spindyn critical')",
     )
-    p.add_argument(
-        "--progress",
-        choices=("auto", "always", "never"),
-        default="auto",
-        help="progress bar on stderr (auto: only on a terminal)",
-    )
+    add_progress(p)
     p.set_defaults(func=run)
 
 

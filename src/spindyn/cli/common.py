@@ -116,6 +116,24 @@ def add_fmax(p: argparse.ArgumentParser) -> None:
     )
 
 
+def add_speed_range(
+    p: argparse.ArgumentParser,
+    help_text: str = "speeds [rpm] (default: the model's [speed_range])",
+) -> None:
+    """``--rpm START:STOP:COUNT``: the swept speeds (default the model's speed range)."""
+    p.add_argument("--rpm", metavar="START:STOP:COUNT", help=help_text)
+
+
+def add_progress(p: argparse.ArgumentParser) -> None:
+    """``--progress auto|always|never``: the progress bar on stderr."""
+    p.add_argument(
+        "--progress",
+        choices=("auto", "always", "never"),
+        default="auto",
+        help="progress bar on stderr (auto: only on a terminal)",
+    )
+
+
 def fmax_hz(args: argparse.Namespace) -> float | None:
     """``--fmax`` [Hz] checked (finite, > 0), or None."""
     value = getattr(args, "fmax", None)

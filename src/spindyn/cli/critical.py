@@ -10,6 +10,8 @@ from typing import Any
 from spindyn.cli.common import (
     add_fmax,
     add_model_arguments,
+    add_progress,
+    add_speed_range,
     check_resources,
     fmax_hz,
     json_ready,
@@ -29,10 +31,8 @@ def register(sub: Any) -> None:
     )
     add_model_arguments(p, 20)
     add_fmax(p)
-    p.add_argument(
-        "--rpm",
-        metavar="START:STOP:COUNT",
-        help="the sweep that brackets the crossings [rpm] (default: the model's [speed_range])",
+    add_speed_range(
+        p, "the sweep that brackets the crossings [rpm] (default: the model's [speed_range])"
     )
     p.add_argument(
         "--orders",
@@ -40,12 +40,7 @@ def register(sub: Any) -> None:
         metavar="K,K,...",
         help="multiples k of the spin frequency whose crossings are reported (default 1,2,3,4)",
     )
-    p.add_argument(
-        "--progress",
-        choices=("auto", "always", "never"),
-        default="auto",
-        help="progress bar on stderr (auto: only on a terminal)",
-    )
+    add_progress(p)
     p.set_defaults(func=run)
 
 

@@ -9,6 +9,8 @@ from typing import Any
 
 from spindyn.cli.common import (
     add_model_arguments,
+    add_progress,
+    add_speed_range,
     json_ready,
     load_model_arg,
     parse_rpm_range,
@@ -23,17 +25,8 @@ def register(sub: Any) -> None:
         "stability", help="damping ratio / log decrement against speed, onset of instability"
     )
     add_model_arguments(p, 10)
-    p.add_argument(
-        "--rpm",
-        metavar="START:STOP:COUNT",
-        help="speeds [rpm] (default: the model's [speed_range])",
-    )
-    p.add_argument(
-        "--progress",
-        choices=("auto", "always", "never"),
-        default="auto",
-        help="progress bar on stderr (auto: only on a terminal)",
-    )
+    add_speed_range(p)
+    add_progress(p)
     p.set_defaults(func=run)
 
 
