@@ -6,8 +6,9 @@ Models: the paper's HDD spindle with its 3 disks meshed n_r x n_theta (up to 64 
 the long multi-disk stack (6 and 12 disks on the same spindle, ``_models.stack_system``).
 Each model runs in its own subprocess, so that its peak memory (ru_maxrss) is its own: model
 build, harmonic decomposition (once per sweep), mean time per speed of ``solve_cyclic`` over 3
-speeds (30 modes, one thread), and the post-processing of those speeds (degenerate
-resolution, tracking, naming; ``analysis.modal_results``). The log-log slopes of time per
+speeds (30 modes, one thread, the modes kept in harmonic coordinates as a Campbell sweep
+keeps them, eq. N.7), and the post-processing of those speeds (degenerate resolution,
+tracking, naming; ``analysis.modal_results``). The log-log slopes of time per
 speed and of peak memory against DOF are fitted with np.polyfit. ``--max-dofs`` skips the
 models above that size (1e6 DOF needs ~20 GB and minutes per speed).
 """
@@ -48,6 +49,7 @@ def one(n_disks: int, n_r: int, n_t: int) -> dict[str, float]:
     from spindyn.modes.tracking import ModeTracker
     from spindyn.solvers.cyclic import solve_cyclic
     from spindyn.solvers.harmonic import harmonic_transformation
+    from spindyn.solvers.harmonic_modes import mass_and_gyroscopic
 
     t0 = time.perf_counter()
     system = hdd_system(n_r, n_t) if n_disks == 3 else stack_system(n_disks, n_r, n_t)
@@ -57,14 +59,17 @@ def one(n_disks: int, n_r: int, n_t: int) -> dict[str, float]:
     t_dec = time.perf_counter() - t0
     with threadpool_limits(limits=1):
         t0 = time.perf_counter()
-        sets = [solve_cyclic(system, w, N_MODES, dec) for w in SPEEDS_RAD_S]
+        # in harmonic coordinates, as a Campbell sweep keeps them (eq. N.7)
+        sets = [solve_cyclic(system, w, N_MODES, dec, harmonic=True) for w in SPEEDS_RAD_S]
         t_speed = (time.perf_counter() - t0) / len(SPEEDS_RAD_S)
         rpm = [30 * w / np.pi for w in SPEEDS_RAD_S]
 
         def post() -> None:  # speed by speed, as campbell() batches a model of this size
-            tracker = ModeTracker(system.mass)
+            tracker = ModeTracker(system.mass, system=system)
             for modes, r in zip(sets, rpm, strict=True):
-                done = resolve_degenerate_mode_sets(system, [modes])
+                done = resolve_degenerate_mode_sets(
+                    system, [modes], operators=mass_and_gyroscopic
+                )
                 ((_, aligned),) = tracker.add_many(done)
                 modal_results(system, [aligned], [r], keep_shapes=False)
 

@@ -25,6 +25,7 @@ from spindyn.modes.signature import energy_signs
 from spindyn.modes.tracking import ModeTracker
 from spindyn.modeset import ModeSet
 from spindyn.results import CampbellResult, CsvStream, ModalResult, ModeLabel
+from spindyn.solvers.harmonic_modes import full_modes, mass_and_gyroscopic
 from spindyn.solvers.sweep import iter_sweep_modes
 from spindyn.system import SpinningSystem
 from spindyn.units import rpm_to_rad_s
@@ -168,9 +169,11 @@ def _resolved_stream(
     progress: Callable[[int, int], None] | None,
     max_frequency_hz: float | None,
     finish: Callable[[ModeSet], Any] | None = None,
+    harmonic_shapes: bool = False,
 ) -> Generator[Any, None, None]:
     """The streamed sweep (``iter_sweep_modes``) with each speed's degenerate clusters
-    resolved by the solver's workers (eq. N.3), or ``finish`` applied there instead."""
+    resolved by the solver's workers (eq. N.3), or ``finish`` applied there instead;
+    ``harmonic_shapes`` as there."""
     return iter_sweep_modes(
         system,
         list(rpm_to_rad_s(spin_speeds_rpm)),
@@ -179,6 +182,7 @@ def _resolved_stream(
         progress=progress,
         max_frequency_hz=max_frequency_hz,
         finish=functools.partial(_resolved, system) if finish is None else finish,
+        harmonic_shapes=harmonic_shapes,
     )
 
 
@@ -226,7 +230,7 @@ def _streamed_batches(
     size = max(1, min(POSTPROCESS_BATCH_MAX_SPEEDS, POSTPROCESS_BATCH_BYTES // per_speed))
     finish = functools.partial(_resolved_and_named, system, reported)
     stream = _resolved_stream(
-        system, list(speeds_rpm), n_modes, solver, progress, max_frequency_hz, finish
+        system, list(speeds_rpm), n_modes, solver, progress, max_frequency_hz, finish, True
     )
     with contextlib.closing(stream):
         batch: list[_Named] = []
@@ -242,7 +246,9 @@ def _streamed_batches(
 def _resolved(system: SpinningSystem, modes: ModeSet) -> ModeSet:
     """One fresh ModeSet with its degenerate clusters resolved in place (eq. N.3), without
     D x, which nothing after it needs (its energy signs are kept)."""
-    resolved = resolve_degenerate_mode_sets(system, [modes], overwrite=True)[0]
+    resolved = resolve_degenerate_mode_sets(
+        system, [modes], overwrite=True, operators=mass_and_gyroscopic
+    )[0]
     if resolved.energy_signs is None:
         return resolved
     return replace(resolved, velocity_shapes=None)
@@ -345,7 +351,7 @@ def campbell(
             return _lowest(ms, n_modes)
         return np.flatnonzero(ms.frequencies_hz <= max_frequency_hz)
 
-    tracker = ModeTracker(system.mass)
+    tracker = ModeTracker(system.mass, system=system)
     stream = CsvStream(Path(csv_path)) if csv_path is not None else csv_stream
     lines = _CampbellLines(keep_modal_results or keep_shapes, stream)
     try:
@@ -363,6 +369,8 @@ def campbell(
                 if not _names_survive_alignment(subset, labels, tracker.relative_gap):
                     ((energy, labels),) = describe_mode_sets(system, [subset])
                     fractions = energy.by_category
+                if keep_shapes:
+                    subset = full_modes(system, subset)
                 result = _modal_result(subset, float(speeds[done]), fractions, labels, keep_shapes)
                 lines.add(result, ids[k])
                 done += 1

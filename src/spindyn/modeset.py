@@ -29,6 +29,25 @@ class Attempt:
 
 
 @dataclass(frozen=True)
+class HarmonicRows:
+    """The rows of mode shapes kept in harmonic coordinates y (docs/theory.md, eq. S.34).
+
+    Attributes
+    ----------
+    blocks : the harmonic blocks (indices into ``HarmonicDecomposition.blocks`` of the
+        system's decomposition) whose coordinates the rows are, in this order.
+    rows : (m,) the y index of each row, the blocks' coordinates one after another; the
+        shapes are zero in every other coordinate of y.
+    """
+
+    blocks: tuple[int, ...]
+    rows: NDArray[np.int64]
+
+    def same_rows(self, other: HarmonicRows) -> bool:
+        return self.blocks == other.blocks
+
+
+@dataclass(frozen=True)
 class ModeSet:
     """Modes at one spin speed, rigid-body modes first, then by ascending frequency.
 
@@ -56,6 +75,9 @@ class ModeSet:
         them.
     energy_signs : (k,) int8 energy sign (Krein signature) of each mode (eq. C.5), from the
         same products; None where not computed.
+    coordinates : None where ``shapes`` (and the other (n, k) arrays) are in the system's DOFs
+        q; else the harmonic coordinates y they are in (eq. S.34): the modes of the cyclic
+        path before they are expanded, q = Q y (``spindyn.solvers.harmonic_modes.full_modes``).
     """
 
     spin_speed_rad_s: float
@@ -72,6 +94,7 @@ class ModeSet:
     mass_shapes: NDArray[np.complex128] | None = field(default=None, repr=False)
     velocity_shapes: NDArray[np.complex128] | None = field(default=None, repr=False)
     energy_signs: NDArray[np.int8] | None = field(default=None, repr=False)
+    coordinates: HarmonicRows | None = field(default=None, repr=False)
 
     @property
     def n_modes(self) -> int:

@@ -9,10 +9,11 @@ forward and backward travelling shapes, d omega / d Omega = -eig(H)/2 (eq. N.3).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import replace
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.modes.signature import signs_of
@@ -75,6 +76,7 @@ def resolve_degenerate_mode_sets(
     mode_sets: Sequence[ModeSet],
     relative_gap: float = DEGENERATE_RELATIVE_GAP,
     overwrite: bool = False,
+    operators: Operators | None = None,
 ) -> list[ModeSet]:
     """``resolve_degenerate_modes`` for many ModeSets (speeds) (eq. N.3).
 
@@ -84,7 +86,9 @@ def resolve_degenerate_mode_sets(
     Cholesky factor, Hermitian eigenproblem and rotation; then scattered back once.
     ``overwrite``: the caller owns the sets' shape arrays, whose cluster columns are then
     rotated in place (no copy of the shapes); ``mass_shapes``, ``velocity_shapes`` and
-    ``energy_signs`` are rotated with them.
+    ``energy_signs`` are rotated with them. ``operators``: M and G1 in the coordinates of
+    the sets' shapes where they are not the system's (modes in harmonic coordinates,
+    ``harmonic_modes.mass_and_gyroscopic``), for the products the sets do not carry.
     """
     sets = list(mode_sets)
     if system.gyroscopic_per_rad_s.nnz == 0:
@@ -96,8 +100,24 @@ def resolve_degenerate_mode_sets(
         clusters = [
             elastic[c] for c in frequency_clusters(modes.frequencies_hz[elastic], relative_gap, lam)
         ]
-        out.append(_resolved_set(system, modes, clusters, overwrite) if clusters else modes)
+        if clusters:
+            modes = _resolved_set(system, modes, clusters, overwrite, operators)
+        out.append(modes)
     return out
+
+
+Operators = Callable[[SpinningSystem, ModeSet], tuple[sp.spmatrix, sp.spmatrix]]
+"""(system, modes) -> M and G1 in the coordinates of the modes' shapes."""
+
+
+def _operators(
+    system: SpinningSystem, modes: ModeSet, operators: Operators | None
+) -> tuple[sp.spmatrix, sp.spmatrix]:
+    if operators is not None:
+        return operators(system, modes)
+    if modes.coordinates is not None:
+        raise ValueError("resolving modes in harmonic coordinates needs their operators")
+    return system.mass, system.gyroscopic_per_rad_s
 
 
 def _resolved_set(
@@ -105,6 +125,7 @@ def _resolved_set(
     modes: ModeSet,
     clusters: list[NDArray[np.int64]],
     overwrite: bool,
+    operators: Operators | None = None,
 ) -> ModeSet:
     """One set with every cluster (its columns) turned into the spin's eigenbasis (eq. N.3)."""
     columns = np.concatenate(clusters)
@@ -118,11 +139,13 @@ def _resolved_set(
     mass_t = None if modes.mass_shapes is None else rows(modes.mass_shapes)
     velocity_t = None if modes.velocity_shapes is None else rows(modes.velocity_shapes)
     if mass_t is None:
-        mass_t = np.ascontiguousarray(real_times(system.mass, x_t.T).T)
+        mass, _ = _operators(system, modes, operators)
+        mass_t = np.ascontiguousarray(real_times(mass, x_t.T).T)
     if plain and velocity_t is not None and modes.spin_speed_rad_s != 0.0:
         gyro_t = velocity_t / modes.spin_speed_rad_s  # D = Omega G1
     else:
-        gyro_t = np.ascontiguousarray(real_times(system.gyroscopic_per_rad_s, x_t.T).T)
+        _, gyroscopic = _operators(system, modes, operators)
+        gyro_t = np.ascontiguousarray(real_times(gyroscopic, x_t.T).T)
     for a, b in zip(starts[:-1], starts[1:], strict=True):
         turn_t = _resolved_cluster(x_t[a:b], mass_t[a:b], gyro_t[a:b]).T
         for block in (x_t, mass_t, velocity_t):

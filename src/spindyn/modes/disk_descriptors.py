@@ -86,18 +86,18 @@ def deflection_norms(disk: DiskSubstructure, shapes: ArrayLike) -> NDArray[np.fl
     return disk.deflection_norms(np.asarray(shapes))
 
 
-def _harmonic_bins(nt: int) -> tuple[NDArray[np.int64], ...]:
-    """Signed harmonic k of each FFT bin, and per |k| = 0..nt//2 the first bin with that |k|,
-    the bin of +k and the bin of -k (-1 where absent)."""
-    k = np.fft.fftfreq(nt, 1.0 / nt).round().astype(np.int64)
-    n_abs = nt // 2 + 1
+def _harmonic_bins(harmonics: NDArray[np.int64]) -> tuple[NDArray[np.int64], ...]:
+    """Per |k| = 0..max |k| of the bins' signed harmonics k: the first bin with that |k|, the
+    bin of +k and the bin of -k (-1 where absent)."""
+    k = np.asarray(harmonics, dtype=np.int64)
+    n_abs = int(np.abs(k).max(initial=0)) + 1
     first = np.full(n_abs, -1, dtype=np.int64)
     positive = np.full(n_abs, -1, dtype=np.int64)
     negative = np.full(n_abs, -1, dtype=np.int64)
-    for b in range(nt - 1, -1, -1):  # reversed: the first occurrence wins
+    for b in range(len(k) - 1, -1, -1):  # reversed: the first occurrence wins
         first[abs(k[b])] = b
         (positive if k[b] > 0 else negative)[abs(k[b])] = b
-    return k, first, positive, negative
+    return first, positive, negative
 
 
 def disk_mode_descriptors(disk: DiskSubstructure, shapes: ArrayLike) -> DiskModeDescriptors:
@@ -112,20 +112,32 @@ def disk_mode_descriptors(disk: DiskSubstructure, shapes: ArrayLike) -> DiskMode
     x = np.asarray(shapes)
     if x.ndim != 2 or x.shape[0] != disk.n_dofs:
         raise ValueError(f"{disk.name}: shapes have shape {x.shape}, expected ({disk.n_dofs}, k)")
-    n_modes = x.shape[1]
     value, slope = disk.total_deflection(x)  # (n_r + 1, n_theta, k)
     nt = value.shape[1]
-    k, first, positive, negative = _harmonic_bins(nt)
+    k = np.fft.fftfreq(nt, 1.0 / nt).round().astype(np.int64)
     phase = np.exp(-1j * k * disk.angle_offset_rad)[None, :, None]
     coef = np.fft.fft(value, axis=1) / nt * phase
     coef_slope = np.fft.fft(slope, axis=1) / nt * phase
+    return descriptors_from_coefficients(disk, k, coef, coef_slope)
+
+
+def descriptors_from_coefficients(
+    disk: DiskSubstructure,
+    harmonics: NDArray[np.int64],
+    coef: NDArray[np.complex128],
+    coef_slope: NDArray[np.complex128],
+) -> DiskModeDescriptors:
+    """``disk_mode_descriptors`` from the expansion of the total deflection around every
+    ring (eq. E.8): ``coef`` and ``coef_slope`` (n_r + 1, bins, k) the coefficients c_k(r_i)
+    of the deflection and of its r-slope, bin j holding the signed harmonic ``harmonics[j]``
+    (every harmonic the deflection has, +k before -k; the other coefficients are zero)."""
+    n_modes = coef.shape[2]
+    k = np.asarray(harmonics, dtype=np.int64)
+    first, positive, negative = _harmonic_bins(k)
     weights = disk.ring_area_weights_m2
     power = np.tensordot(weights, coef.real**2 + coef.imag**2, axes=(0, 0))  # (bins, k)
     total = power.sum(axis=0)
-    norms = np.sqrt(
-        np.tensordot(weights, np.mean(value.real**2 + value.imag**2, axis=1), axes=(0, 0))
-        / weights.sum()
-    )
+    norms = np.sqrt(total / weights.sum())  # Parseval: the mean over theta of |w|^2
     per_n = np.zeros((len(first), n_modes))
     np.add.at(per_n, np.abs(k), power)
     n = np.argmax(per_n, axis=0)

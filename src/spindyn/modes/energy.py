@@ -49,9 +49,19 @@ def stacked_mode_energy(
     parts: StackedParts, modes: ModeSet, stacked_shapes: NDArray[np.complex128]
 ) -> ModeEnergy:
     """``mode_energy`` from the stacked shapes x = T q of ``modes`` (n_local, k), eq. N.1."""
+    return energy_from_forms(modes, *parts.quadratic_forms(stacked_shapes))
+
+
+def energy_from_forms(
+    modes: ModeSet,
+    kinetic: NDArray[np.float64],
+    strain_forms: NDArray[np.float64],
+    kinds: NDArray[np.float64],
+) -> ModeEnergy:
+    """``mode_energy`` from the kinetic and strain forms per category and the kinetic forms
+    per kind group, each (groups, k) (``StackedParts.quadratic_forms``), eq. N.1."""
     omega2 = np.where(modes.is_rigid_body, 1.0, modes.eigenvalues.imag**2)
     stiff_weight = np.where(modes.is_rigid_body, 0.0, 1.0)
-    kinetic, strain_forms, kinds = parts.quadratic_forms(stacked_shapes)
     strain = (stiff_weight * strain_forms).T
     by_cat = (omega2 * kinetic).T + strain
     kinds = kinds.T

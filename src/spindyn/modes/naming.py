@@ -18,30 +18,16 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Mapping, Sequence
-from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
 
 from spindyn.modes.energy import ModeEnergy, stacked_mode_energy
+from spindyn.modes.labels import DiskLabels, disk_mode_mask, labels_of
 from spindyn.modes.stacked import StackedParts, stacked_parts
-from spindyn.modes.whirl import whirl_direction
 from spindyn.modeset import ModeSet
 from spindyn.results import ModeLabel
-from spindyn.substructures.base import CATEGORIES
 from spindyn.system import SpinningSystem
-
-DISK_MODE_MIN_STRAIN_FRACTION = 0.1
-"""A mode with at least this fraction of its strain energy in the disks is a disk mode,
-B(m,n) or U(m,n); below it, the disks ride along rigidly on a spindle/shaft mode."""
-
-UNBALANCED_MIN_FRACTION = 1e-3
-"""A disk mode of n = 0 or 1 with at least this fraction of its energy outside the disks
-(the hub and everything it carries move) is unbalanced, U(m,n). Balanced modes leave the hub
-exactly still when it is rigid in the motion concerned (always for n = 0: one axial Z); a hub
-flexible in bending leaks ~1e-4 of a balanced n = 1 mode's energy."""
-
-RIGID_LABEL = ModeLabel("rigid body", "rigid", -1, -1, "")
 
 
 def name_modes(system: SpinningSystem, modes: ModeSet, energy: ModeEnergy) -> list[ModeLabel]:
@@ -65,6 +51,8 @@ def describe_mode_sets(
     sets = list(mode_sets)
     if not sets:
         return []
+    if any(m.coordinates is not None for m in sets):
+        return [_described_one(system, m) for m in sets]
     parts = stacked_parts(system)
     joined = sets[0] if len(sets) == 1 else _joined(sets)
     x = parts.expand(joined.shapes)
@@ -83,6 +71,22 @@ def describe_mode_sets(
     ]
 
 
+def _described_one(system: SpinningSystem, modes: ModeSet) -> tuple[ModeEnergy, list[ModeLabel]]:
+    """``describe_modes`` of one set, in harmonic coordinates where its shapes are (eq. N.7)."""
+    if modes.coordinates is None:
+        return describe_mode_sets(system, [modes])[0]
+    from spindyn.modes.harmonic_naming import (
+        NotInHarmonicCoordinates,
+        describe_in_harmonic_coordinates,
+    )
+    from spindyn.solvers.harmonic_modes import full_modes
+
+    try:
+        return describe_in_harmonic_coordinates(system, modes)
+    except NotInHarmonicCoordinates:
+        return describe_mode_sets(system, [full_modes(system, modes)])[0]
+
+
 def _joined(sets: list[ModeSet]) -> ModeSet:
     """The modes of several sets as one (only the fields naming uses are meaningful)."""
     return ModeSet(
@@ -93,14 +97,6 @@ def _joined(sets: list[ModeSet]) -> ModeSet:
         is_rigid_body=np.concatenate([m.is_rigid_body for m in sets]),
         solver="",
     )
-
-
-@lru_cache(maxsize=4096)
-def _label(
-    label: str, family: str, n: int, m: int, direction: str, reflected: bool = False
-) -> ModeLabel:
-    """One shared ModeLabel object per distinct label (results hold many equal ones)."""
-    return ModeLabel(label, family, n, m, direction, reflected)
 
 
 def stacked_name_modes(
@@ -116,84 +112,18 @@ def stacked_name_modes(
     from spindyn.modes.disk_descriptors import disk_mode_descriptors
 
     x = stacked_shapes
-    k = modes.n_modes
-    i_disk = CATEGORIES.index("disk")
-    strain, by_cat, kinetic = (
-        energy.strain_by_category,
-        energy.by_category,
-        energy.kind_kinetic,
-    )
-    elastic = ~np.asarray(modes.is_rigid_body, dtype=bool)
-    is_disk_mode = elastic & (strain[:, i_disk] >= DISK_MODE_MIN_STRAIN_FRACTION)
-    if not parts.disks:
-        is_disk_mode[:] = False
-    n_diam = np.full(k, -1, dtype=np.int64)
-    n_circ = np.full(k, -1, dtype=np.int64)
-    disk_dir = np.full(k, "", dtype=object)
+    is_disk_mode = disk_mode_mask(parts, modes, energy)
+    descriptors = DiskLabels.none(modes.n_modes)
     if is_disk_mode.any():
         chosen = np.flatnonzero(is_disk_mode)
         norms = np.array([disk.deflection_norms(x[rows][:, chosen]) for disk, rows in parts.disks])
         best = np.argmax(norms, axis=0)  # the disk that deflects most names the mode
         for d, (disk, rows) in enumerate(parts.disks):
             cols = chosen[best == d]
-            if len(cols) == 0:
-                continue
-            desc = disk_mode_descriptors(disk, x[rows][:, cols])  # type: ignore[arg-type]
-            n_diam[cols] = desc.nodal_diameters
-            n_circ[cols] = desc.nodal_circles
-            disk_dir[cols] = desc.direction
+            if len(cols):
+                descriptors.set(cols, disk_mode_descriptors(disk, x[rows][:, cols]))  # type: ignore[arg-type]
     forward, backward = parts.whirl_amplitudes(x)
-    i_hub, i_shaft, i_bearing = (CATEGORIES.index(c) for c in ("hub", "shaft", "bearing"))
-    labels = []
-    for i in range(k):
-        if not elastic[i]:
-            labels.append(RIGID_LABEL)
-            continue
-        if is_disk_mode[i]:
-            n, m = int(n_diam[i]), int(n_circ[i])
-            outside = 1.0 - by_cat[i, i_disk]
-            family = "U" if n <= 1 and outside >= UNBALANCED_MIN_FRACTION else "B"
-            direction = str(disk_dir[i]) if n > 0 else ""
-            spin = modes.spin_speed_rad_s if spin_speeds_rad_s is None else spin_speeds_rad_s[i]
-            reflected = is_reflected(n, direction, float(modes.frequencies_hz[i]), float(spin))
-            direction = "b" if reflected else direction
-            labels.append(
-                _label(f"{family}({m},{n}){direction}", family, n, m, direction, reflected)
-            )
-            continue
-        hub, shaft = strain[i, i_hub], strain[i, i_shaft]
-        prefix = ""
-        if kinetic[i, 2] >= max(kinetic[i, 0], kinetic[i, 1]):
-            family = "axial"
-        elif max(hub, shaft) > strain[i, i_bearing]:
-            family = "bending"
-            prefix = ("hub" if hub >= shaft else "shaft") + " "
-        elif kinetic[i, 1] > kinetic[i, 0]:
-            family = "rocking"
-        else:
-            family = "translation"
-        direction = "" if family == "axial" else whirl_direction(forward[i], backward[i])
-        labels.append(_label(f"{prefix}{family} {direction}".strip(), family, -1, -1, direction))
-    return labels
-
-
-def is_reflected(
-    nodal_diameters: int, direction: str, frequency_hz: float, spin_speed_rad_s: float
-) -> bool:
-    """True for a reflected backward wave (eq. C.4): it travels forward in the fixed frame
-    (``direction == "f"``, n > 0) below n f_spin, so its rotating-frame frequency
-    f - n f_spin is negative: the rotating-frame wave is backward.
-
-    Parameters
-    ----------
-    nodal_diameters : n [-].
-    direction : fixed-frame travel of the disk wave, ``"f"``, ``"b"`` or ``""``.
-    frequency_hz : fixed-frame frequency f [Hz].
-    spin_speed_rad_s : Omega [rad/s].
-    """
-    spin_hz = spin_speed_rad_s / (2.0 * np.pi)
-    below = frequency_hz < nodal_diameters * spin_hz
-    return bool(nodal_diameters > 0 and direction == "f" and below)
+    return labels_of(modes, energy, is_disk_mode, descriptors, forward, backward, spin_speeds_rad_s)
 
 
 def line_label(labels: list[ModeLabel]) -> str:

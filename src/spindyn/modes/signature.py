@@ -35,6 +35,8 @@ def energy_signs(pencil: ParametricPencil, modes: ModeSet) -> NDArray[np.int8]:
     """
     if modes.energy_signs is not None:
         return modes.energy_signs
+    if modes.coordinates is not None and modes.velocity_shapes is None:
+        raise ValueError("energy signs of modes in harmonic coordinates need D x or the signs")
     x = np.asarray(modes.shapes, dtype=complex)
     if x.shape[1] == 0:
         return np.zeros(0, dtype=np.int8)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -64,6 +65,14 @@ class StackedParts:
     @property
     def n_local(self) -> int:
         return int(self.transformation.shape[0])
+
+    @cached_property
+    def category_of_row(self) -> NDArray[np.int64]:
+        """(n_local,) index into CATEGORIES of each row's part."""
+        out = np.empty(self.n_local, dtype=np.int64)
+        for start, stop, category in self.part_rows:
+            out[start:stop] = category
+        return out
 
     def expand(self, shapes: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """x = T q for every column of ``shapes`` (n_dofs, k) -> (n_local, k), C-ordered."""

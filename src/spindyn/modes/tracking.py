@@ -18,7 +18,7 @@ product M X.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -26,7 +26,8 @@ from numpy.typing import NDArray
 
 from spindyn.modes.degenerate import frequency_clusters
 from spindyn.modes.stacked import herm_product, real_times
-from spindyn.modeset import ModeSet
+from spindyn.modeset import HarmonicRows, ModeSet
+from spindyn.system import SpinningSystem
 
 MAC_THRESHOLD = 0.5
 """Smallest MAC with which a mode continues a line from the previous speed."""
@@ -86,12 +87,14 @@ class ModeTracker:
         mass: sp.spmatrix,
         mac_threshold: float = MAC_THRESHOLD,
         relative_gap: float | None = None,
+        system: SpinningSystem | None = None,
     ) -> None:
         self.mass = mass
         self.mac_threshold = mac_threshold
         self.relative_gap = CLUSTER_RELATIVE_GAP if relative_gap is None else relative_gap
+        self.system = system  # needed only for modes kept in harmonic coordinates
         self.next_track = 0
-        self._previous: tuple[NDArray, NDArray, NDArray[np.int64], NDArray[np.int8]] | None = None
+        self._previous: _Previous | None = None
 
     def add(self, modes: ModeSet) -> tuple[NDArray[np.int64], ModeSet]:
         """(track id of every mode, ``modes`` with clusters aligned to the previous speed)."""
@@ -115,6 +118,15 @@ class ModeTracker:
         counts = [m.n_modes for m in sets]
         if not sets:
             return []
+        if len(sets) > 1 and any(m.coordinates is not None for m in sets):
+            # rows differ from set to set: one set at a time
+            return [
+                done
+                for i, one in enumerate(sets)
+                for done in self.add_many([one], overwrite, None if signs is None else [signs[i]])
+            ]
+        if sets[0].coordinates is not None and sets[0].mass_shapes is None:
+            raise ValueError("modes in harmonic coordinates need their mass_shapes to be tracked")
         own = overwrite and len(sets) == 1 and sets[0].shapes.flags.c_contiguous
         all_x = sets[0].shapes if own else np.ascontiguousarray(np.hstack([m.shapes for m in sets]))
         all_mx = _mass_products(self.mass, sets, all_x, own)
@@ -127,12 +139,13 @@ class ModeTracker:
             mx = all_mx if len(sets) == 1 else np.ascontiguousarray(all_mx[:, a:b])
             ids = np.full(modes.n_modes, -1, dtype=np.int64)
             prev = self._previous
-            if prev is not None and prev[0].shape[1] and modes.n_modes:
-                prev_x, prev_mx, prev_ids, prev_kappa = prev
-                cross = herm_product(x, prev_mx)  # X^H M P: alignment and MAC from one zgemm
+            if prev is not None and prev.x.shape[1] and modes.n_modes:
+                prev_x, prev_mx, prev_ids, prev_kappa = prev.x, prev.mx, prev.ids, prev.kappa
+                x_c, prev_mx_c = self._comparable(x, modes.coordinates, prev_mx, prev.rows)
+                cross = herm_product(x_c, prev_mx_c)  # X^H M P: alignment and MAC, one zgemm
                 differ = prev_kappa[:, None] != kappa[None, :]
                 # a line through 0 Hz continues as conj(x) (eq. C.6): X^T M P as well
-                mirrored = herm_product(x.conj(), prev_mx) if np.any(differ) else None
+                mirrored = herm_product(x_c.conj(), prev_mx_c) if np.any(differ) else None
                 aligned = _align(
                     x,
                     mx,
@@ -157,9 +170,57 @@ class ModeTracker:
             new = np.flatnonzero(ids < 0)
             ids[new] = self.next_track + np.arange(len(new))
             self.next_track += len(new)
-            self._previous = (x, mx, ids, kappa)
+            rows = None if modes.coordinates is None else modes.coordinates
+            self._previous = _Previous(x, mx, ids, kappa, rows)  # type: ignore[arg-type]
             out.append((ids, modes))
         return out
+
+    def _comparable(
+        self,
+        x: NDArray[np.complex128],
+        rows: HarmonicRows | None,
+        prev_mx: NDArray[np.complex128],
+        prev_rows: HarmonicRows | None,
+    ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+        """X and the previous M P on common rows, so that X^H M P is their product: the
+        shared harmonic coordinates, or both in q where one speed's modes are kept in
+        harmonic coordinates and the other's are not (a speed another path solved)."""
+        if (rows is None) == (prev_rows is None):
+            at, prev_at = _common_rows(rows, prev_rows)
+            return (x if at is None else x[at]), (prev_mx if prev_at is None else prev_mx[prev_at])
+        from spindyn.solvers.harmonic_modes import expanded, pencil_of
+
+        if self.system is None:
+            raise ValueError("tracking modes in harmonic coordinates needs the system")
+        if rows is not None:
+            return expanded(pencil_of(self.system, rows)[1], x), prev_mx
+        assert prev_rows is not None
+        return x, expanded(pencil_of(self.system, prev_rows)[1], prev_mx)
+
+
+@dataclass(frozen=True)
+class _Previous:
+    """What the tracker keeps of the previous speed: shapes, M X, track ids, energy signs and
+    the harmonic rows of the shapes (None in q)."""
+
+    x: NDArray[np.complex128]
+    mx: NDArray[np.complex128]
+    ids: NDArray[np.int64]
+    kappa: NDArray[np.int8]
+    rows: HarmonicRows | None
+
+
+def _common_rows(
+    rows: HarmonicRows | None, prev_rows: HarmonicRows | None
+) -> tuple[NDArray[np.int64] | None, NDArray[np.int64] | None]:
+    """Positions of the harmonic coordinates two speeds' shapes share (None, None: the same
+    rows, or both in q); the shapes are zero in the coordinates not shared."""
+    if rows is None or prev_rows is None or rows.same_rows(prev_rows):
+        return None, None
+    _, at, prev_at = np.intersect1d(
+        rows.rows, prev_rows.rows, assume_unique=True, return_indices=True
+    )
+    return at, prev_at
 
 
 def _mass_products(

@@ -14,16 +14,16 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
-from spindyn.modeset import ModeSet
-from spindyn.pencil import real_times
+from spindyn.modeset import HarmonicRows, ModeSet
 from spindyn.solvers.blas import blas_threads
-from spindyn.solvers.checks import RIGID_BODY_FREQUENCY_HZ, finalize_modes, peak_phase
+from spindyn.solvers.checks import RIGID_BODY_FREQUENCY_HZ, finalize_modes
 from spindyn.solvers.cyclic_batch import small_problem, solve_small_blocks, stack_key
 from spindyn.solvers.cyclic_whirl import WhirlHalf, whirl_half, whirl_modes
 from spindyn.solvers.harmonic import (
@@ -34,6 +34,7 @@ from spindyn.solvers.harmonic import (
     harmonic_transformation,
     real_fourier_matrix,
 )
+from spindyn.solvers.harmonic_modes import full_modes
 from spindyn.solvers.harmonic_pencil import harmonic_pencil
 from spindyn.solvers.hermitian import inverse_pencil_blocks
 from spindyn.solvers.lateral_basis import (
@@ -204,6 +205,7 @@ def solve_cyclic(
     decomposition: HarmonicDecomposition | None = None,
     *,
     lateral: LateralBasis | None = None,
+    harmonic: bool = False,
 ) -> ModeSet:
     """Lowest ``n_modes`` modes at ``spin_speed_rad_s`` [rad/s] block by block (eqs. S.18-S.19).
 
@@ -229,10 +231,14 @@ def solve_cyclic(
         if lateral is not None:
             solved = _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral)
             if solved is not None:
-                return _assemble_modes(system, dec, spin_speed_rad_s, n_modes, *solved)
+                return _assemble_modes(
+                    system, dec, spin_speed_rad_s, n_modes, solved[0], solved[1], harmonic
+                )
         solved = _solve_blocks(dec, spin_speed_rad_s, n_modes, None)
         assert solved is not None
-        return _assemble_modes(system, dec, spin_speed_rad_s, n_modes, *solved)
+        return _assemble_modes(
+            system, dec, spin_speed_rad_s, n_modes, solved[0], solved[1], harmonic
+        )
 
 
 def _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral):
@@ -329,6 +335,8 @@ def train_lateral_basis(
     decomposition: HarmonicDecomposition,
     spin_speeds_rad_s: Sequence[float],
     n_modes: int,
+    harmonic: bool = False,
+    n_workers: int = 1,
 ) -> tuple[LateralBasis | None, dict[int, ModeSet]]:
     """Reduced basis of the lateral block for a sweep (eq. S.23) and the full solves made
     for it.
@@ -336,7 +344,9 @@ def train_lateral_basis(
     The speeds at ``TRAINING_POSITIONS`` of the sorted sweep are solved in full
     (``solve_cyclic``); their global cut-offs fix how many lateral half-shapes each
     contributes. Returns (basis or None, {index into spin_speeds_rad_s: ModeSet}) so that the
-    sweep reuses the training solves; None if the sweep has fewer than
+    sweep reuses the training solves (in harmonic coordinates if ``harmonic``; on
+    ``n_workers`` threads for a large model); None if the
+    sweep has fewer than
     ``LATERAL_BASIS_MIN_SPEEDS`` speeds or no isotropic conservative lateral block.
     """
     speeds = np.asarray(spin_speeds_rad_s, dtype=float)
@@ -347,21 +357,35 @@ def train_lateral_basis(
     picks = sorted({int(order[round(p * (len(speeds) - 1))]) for p in TRAINING_POSITIONS})
     solved, training = {}, []
     weights = decomposition.blocks[index].weights
+
+    def full_solve(i: int) -> tuple[list, ModeSet]:  # type: ignore[type-arg]
+        blocks = _solve_blocks(decomposition, speeds[i], n_modes, None)
+        assert blocks is not None
+        modes = _assemble_modes(
+            system, decomposition, speeds[i], n_modes, blocks[0], blocks[1], harmonic
+        )
+        return blocks[0], modes
+
     with blas_threads(1):
-        for i in picks:
-            blocks = _solve_blocks(decomposition, speeds[i], n_modes, None)
-            assert blocks is not None
-            solved[i] = _assemble_modes(system, decomposition, speeds[i], n_modes, *blocks)
-            lam, shapes = next((lam, x) for lam, b, x in blocks[0] if b == index)
-            cutoff_hz = float(solved[i].frequencies_hz[-1])
+        if n_workers >= 2 and system.n_dofs >= CYCLIC_PARALLEL_MIN_DOFS:
+            with ThreadPoolExecutor(n_workers) as pool:  # large blocks: LAPACK frees the GIL
+                done = list(pool.map(full_solve, picks))
+        else:
+            done = [full_solve(i) for i in picks]
+        for i, (found, modes) in zip(picks, done, strict=True):
+            solved[i] = modes
+            lam, shapes = next((lam, x) for lam, b, x in found if b == index)
+            cutoff_hz = float(modes.frequencies_hz[-1])
             training.append((speeds[i], lam.imag, shapes * weights[:, None], cutoff_hz))
         basis = build_lateral_basis(decomposition, training)
     return basis, solved
 
 
-def _assemble_modes(system, dec, spin_speed_rad_s, n_modes, found, rigid) -> ModeSet:
+def _assemble_modes(
+    system, dec, spin_speed_rad_s, n_modes, found, rigid, harmonic=False
+) -> ModeSet:
     """Keep the lowest modes over all blocks, finalize them on the pencil of their blocks
-    (eq. S.34), map them back q = Q y (eq. S.16)."""
+    (eq. S.34), map them back q = Q y (eq. S.16) unless ``harmonic`` (then they stay in y)."""
     n_rigid = sum(phi.shape[1] for _, phi in rigid)
     lam_all = np.concatenate([lam for lam, _, _ in found]) if found else np.zeros(0, complex)
     owner = np.concatenate([np.full(len(lam), i) for i, (lam, _, _) in enumerate(found)])
@@ -389,29 +413,14 @@ def _assemble_modes(system, dec, spin_speed_rad_s, n_modes, found, rigid) -> Mod
         solver="cyclic",
         rigid_shapes=rigid_shapes,
     )
-    x = real_times(basis, modes.shapes)
-    turn = peak_phase(x)  # the largest entry of each shape real > 0, as in q (eq. S.10)
-    x *= turn
-
-    def in_q(y: NDArray[np.complex128] | None) -> NDArray[np.complex128] | None:
-        if y is None:
-            return None
-        out = real_times(basis, y)
-        out *= turn
-        return out
-
-    return replace(
-        modes,
-        shapes=x,
-        left_shapes=in_q(modes.left_shapes),
-        mass_shapes=in_q(modes.mass_shapes),
-        velocity_shapes=in_q(modes.velocity_shapes),
-    )
+    in_y = replace(modes, coordinates=HarmonicRows(blocks, pencil.coordinates))
+    return in_y if harmonic else full_modes(system, in_y)
 
 
 CYCLIC_PARALLEL_MIN_DOFS = 5000
 """Below this size the cyclic sweep runs its speeds in forked processes (the small blocks are
-GIL-bound); above it in threads (eq. S.22)."""
+GIL-bound); above it in threads (eq. S.22), unless its modes stay in harmonic coordinates
+(then they are small and processes are faster: scipy's LAPACK calls hold the GIL)."""
 
 
 @dataclass(frozen=True)
@@ -430,8 +439,12 @@ class CyclicSolver:
 
     name = "cyclic"
 
-    def parallelism(self, system: SpinningSystem) -> Parallelism:
-        return "processes" if system.n_dofs < CYCLIC_PARALLEL_MIN_DOFS else "threads"
+    def parallelism(self, system: SpinningSystem, request: Request | None = None) -> Parallelism:
+        # modes kept in harmonic coordinates are small enough to come back through a pipe
+        small = request is not None and request.harmonic_shapes
+        if small or system.n_dofs < CYCLIC_PARALLEL_MIN_DOFS:
+            return "processes"
+        return "threads"
 
     def prepare(
         self,
@@ -446,7 +459,9 @@ class CyclicSolver:
                 "no cyclic disk block structure (no disks on the spindle, speed-dependent "
                 "bearings, or a coupling above the tolerance of eq. S.18)"
             )
-        lateral, trained = train_lateral_basis(system, dec, spin_speeds_rad_s, request.n_modes)
+        lateral, trained = train_lateral_basis(
+            system, dec, spin_speeds_rad_s, request.n_modes, request.harmonic_shapes, n_workers
+        )
         by_speed = {spin_speeds_rad_s[i]: modes for i, modes in trained.items()}
         return CyclicState(dec, lateral, by_speed)
 
@@ -460,5 +475,10 @@ class CyclicSolver:
         if spin_speed_rad_s in state.trained:  # a training speed, solved in full already
             return state.trained[spin_speed_rad_s]
         return solve_cyclic(
-            system, spin_speed_rad_s, request.n_modes, state.decomposition, lateral=state.lateral
+            system,
+            spin_speed_rad_s,
+            request.n_modes,
+            state.decomposition,
+            lateral=state.lateral,
+            harmonic=request.harmonic_shapes,
         )

@@ -16,6 +16,10 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+WHIRL_SUBSET_MIN_SIZE = 200
+"""Halves larger than this are solved for the two ends of the spectrum only (two subset
+eigensolves instead of one full one)."""
+
 COMMUTATION_TOLERANCE = 1e-12
 """J A J^T = A must hold to this fraction of max |A| for each of the five matrices."""
 
@@ -52,25 +56,38 @@ def whirl_half(
     m = scaled[0].shape[0]
     if 2 * len(first) != m or len(np.unique(np.concatenate([first, second]))) != m:
         return None
-    dense = [a.toarray() for a in scaled]
+    mats = [sp.csr_matrix(a) for a in scaled]
     for s_tilt in (1.0, -1.0):
         for s_disk in (1.0, -1.0):
             sign = np.array([1.0, s_tilt, s_disk])[family]
-            turn = np.zeros((m, m))
-            turn[second, first] = sign
-            turn[first, second] = -sign
-            if all(
-                np.max(np.abs(turn @ a @ turn.T - a), initial=0.0)
-                <= COMMUTATION_TOLERANCE * np.max(np.abs(a), initial=0.0)
-                for a in dense
-            ):
+            # J is a signed permutation: J A J^T is sparse, as A is
+            turn = sp.csr_matrix(
+                (
+                    np.concatenate([sign, -sign]),
+                    (np.concatenate([second, first]), np.concatenate([first, second])),
+                ),
+                shape=(m, m),
+            )
+            if all(_commutes(turn, a) for a in mats):
                 basis = np.zeros((m, len(first)), dtype=complex)
                 cols = np.arange(len(first))
                 basis[first, cols] = 1.0 / np.sqrt(2.0)
                 basis[second, cols] = -1j * sign / np.sqrt(2.0)
-                half = tuple(basis.conj().T @ a @ basis for a in dense)
+                sparse_basis = sp.csc_matrix(basis)
+                half = tuple(
+                    np.asarray((sparse_basis.conj().T @ (a @ sparse_basis)).toarray()) for a in mats
+                )
                 return WhirlHalf(basis, half)
     return None
+
+
+def _commutes(turn: sp.csr_matrix, a: sp.csr_matrix) -> bool:
+    """J A J^T = A to ``COMMUTATION_TOLERANCE`` of max |A|."""
+    if a.nnz == 0:
+        return True
+    diff = (turn @ a @ turn.T - a).tocoo()
+    top = float(abs(a).max())
+    return float(np.abs(diff.data).max(initial=0.0)) <= COMMUTATION_TOLERANCE * top
 
 
 def whirl_modes(
@@ -119,8 +136,16 @@ def whirl_eigenpairs(
     herm[:h, h:] = 1j * b
     herm[h:, :h] = -1j * b.conj().T
     herm[h:, h:] = -1j * 0.5 * (s - s.conj().T)
-    mu, vec = sla.eigh(herm, check_finite=False, driver=driver)
-    keep = np.argsort(-np.abs(mu), kind="stable")[: min(n_modes, 2 * h)]
+    k = min(n_modes, 2 * h)
+    if 4 * k < 2 * h and h > WHIRL_SUBSET_MIN_SIZE:
+        # the k of largest |mu| are among the k lowest and the k highest: two subsets
+        ends = [[0, k - 1], [2 * h - k, 2 * h - 1]]
+        parts = [sla.eigh(herm, subset_by_index=e, check_finite=False, driver="evr") for e in ends]
+        mu = np.concatenate([p[0] for p in parts])
+        vec = np.hstack([p[1] for p in parts])
+    else:
+        mu, vec = sla.eigh(herm, check_finite=False, driver=driver)
+    keep = np.argsort(-np.abs(mu), kind="stable")[:k]
     y = sla.solve_triangular(l_k.conj().T, vec[h:, keep], lower=False, check_finite=False)
     order = np.argsort(np.abs(1.0 / mu[keep]), kind="stable")
     return mu[keep][order], y[:, order]

@@ -54,6 +54,10 @@ SMALL_BLOCK_MAX_DOFS = 32
 """Blocks up to this size are solved together, batched (eq. S.26); single-disk blocks of
 harmonic k >= 1 up to this size get their whirl half too (eq. S.21)."""
 
+WHIRL_BLOCK_MAX_DOFS = 2000
+"""Largest mixed block given a whirl half (eq. S.21): its dense half matrices, 5 (m/2)^2
+complex, are 80 MB at this size."""
+
 MATRIX_FIELDS: tuple[str, ...] = (
     "mass",
     "damping",
@@ -697,7 +701,7 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
             scaling[b] = (weights[starts[b] : starts[b + 1]].copy(), diagonal.block(b, scaled_all))
             rest[b] = _rest_frequency_hz(scaling[b][1]) if single else 0.0
         whirl = None
-        if b == twin and len(coords) <= (SMALL_BLOCK_MAX_DOFS if single else DENSE_BLOCK_MAX_DOFS):
+        if b == twin and len(coords) <= (SMALL_BLOCK_MAX_DOFS if single else WHIRL_BLOCK_MAX_DOFS):
             found = pairs(coords)
             whirl = None if found is None else whirl_half(scaling[b][1], *found)
         blocks.append(

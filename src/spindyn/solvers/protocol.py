@@ -17,9 +17,11 @@ from spindyn.system import SpinningSystem
 @dataclass(frozen=True)
 class Request:
     """What is asked for at every speed: the lowest ``n_modes`` modes (rigid-body modes
-    first)."""
+    first); ``harmonic_shapes``: a path that finds them in harmonic coordinates may return
+    them there (``ModeSet.coordinates``, eq. S.34) instead of mapping them to q."""
 
     n_modes: int
+    harmonic_shapes: bool = False
 
 
 @dataclass(frozen=True)
@@ -45,8 +47,8 @@ class Solver(Protocol):
 
     name: str
 
-    def parallelism(self, system: SpinningSystem) -> Parallelism:
-        """How a sweep shares the speeds of this model out (``Parallelism``)."""
+    def parallelism(self, system: SpinningSystem, request: Request | None = None) -> Parallelism:
+        """How a sweep shares the speeds of this model out (``Parallelism``) for ``request``."""
         ...
 
     def prepare(
@@ -70,7 +72,7 @@ class PerSpeedPath:
     """Defaults of a path that solves each speed on its own: the speeds shared out to threads
     (sparse and dense factorisations release the GIL), nothing prepared per sweep."""
 
-    def parallelism(self, system: SpinningSystem) -> Parallelism:
+    def parallelism(self, system: SpinningSystem, request: Request | None = None) -> Parallelism:
         return "threads"
 
     def prepare(

@@ -292,7 +292,7 @@ class ReducedSolver:
 
     name = "reduced"
 
-    def parallelism(self, system: SpinningSystem) -> Parallelism:
+    def parallelism(self, system: SpinningSystem, request: Request | None = None) -> Parallelism:
         return "sweep"
 
     def prepare(
@@ -309,9 +309,7 @@ class ReducedSolver:
         if system.n_dofs < 2 * request.n_modes + 2:
             return NotApplicable(f"{system.n_dofs} DOF is too few for a reduced basis")
         try:
-            found = sweep_reduced(
-                system, spin_speeds_rad_s, request.n_modes, n_workers=n_workers
-            )
+            found = sweep_reduced(system, spin_speeds_rad_s, request.n_modes, n_workers=n_workers)
         except SolverError as exc:
             return NotApplicable(f"training failed: {exc}")
         return dict(zip(spin_speeds_rad_s, found, strict=True))

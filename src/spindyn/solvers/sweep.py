@@ -100,6 +100,7 @@ def iter_sweep_modes(
     progress: Progress | None = None,
     max_frequency_hz: float | None = None,
     finish: Callable[[ModeSet], Any] | None = None,
+    harmonic_shapes: bool = False,
 ) -> Generator[Any, None, None]:
     """The certified ModeSet of each speed [rad/s], in the order of the speeds, as soon as it
     and every speed before it are certified (eq. S.32).
@@ -126,6 +127,9 @@ def iter_sweep_modes(
     finish : applied to each speed's certified ModeSet where it was solved (in the worker),
         e.g. the caller's per-speed post-processing, so that it runs in parallel; it gets a
         ModeSet no one else holds, and what it returns is yielded instead of the ModeSet.
+    harmonic_shapes : the ModeSets of a path that finds them in harmonic coordinates stay
+        there (``ModeSet.coordinates``, eq. S.34; ``harmonic_modes.full_modes`` maps them to
+        q); speeds that other paths solve, and ``max_frequency_hz`` sweeps, are in q.
 
     Raises
     ------
@@ -136,7 +140,9 @@ def iter_sweep_modes(
         raise ValueError(f"unknown solver {solver!r}; choose one of {SOLVER_NAMES}")
     speeds = [float(w) for w in spin_speeds_rad_s]
     if max_frequency_hz is None:
-        yield from _stream_chain(system, speeds, int(n_modes), solver, n_workers, progress, finish)
+        yield from _stream_chain(
+            system, speeds, int(n_modes), solver, n_workers, progress, finish, harmonic_shapes
+        )
         return
     per_speed = _shape_bytes(system, n_modes)
     size = max(FMAX_WINDOW_MIN_SPEEDS, STREAM_WINDOW_BYTES // per_speed)
@@ -191,10 +197,11 @@ def _stream_chain(
     n_workers: int,
     progress: Progress | None,
     finish: Callable[[ModeSet], Any] | None = None,
+    harmonic_shapes: bool = False,
 ) -> Iterator[Any]:
     """``iter_sweep_modes`` without a band: the first applicable path streams, the rest of
     the chain takes each speed it does not certify (``_sweep_chain`` from the next entry)."""
-    request = Request(n_modes=n_modes)
+    request = Request(n_modes=n_modes, harmonic_shapes=harmonic_shapes)
     first = _first_applicable(system, speeds, request, solver, n_workers)
     if first is None:
         for listed in _sweep_chain(system, speeds, n_modes, solver, n_workers, progress):
@@ -211,7 +218,8 @@ def _stream_chain(
                 return finish(found), verdict
         return found, verdict
 
-    solved = _solved_in_order(path, system, one, speeds, n_workers, _shape_bytes(system, n_modes))
+    per_speed = _shape_bytes(system, n_modes)
+    solved = _solved_in_order(path, system, one, speeds, n_workers, per_speed, request)
     for i, (modes, verdict) in enumerate(solved):
         if modes is not None and not isinstance(verdict, str) and verdict.ok:
             yield modes  # finished by ``one``
@@ -262,10 +270,12 @@ def _solved_in_order(
     speeds: list[float],
     n_workers: int,
     per_speed: int,
+    request: Request | None = None,
 ) -> Iterator[tuple[ModeSet | None, Verdict | str]]:
-    """``one(w)`` of every speed, in order, solved as the path parallelises, at most
-    ``STREAM_WINDOW_BYTES`` of shapes (``per_speed`` bytes a speed) ahead of the caller."""
-    how = path.parallelism(system)
+    """``one(w)`` of every speed, in order, solved as the path parallelises for ``request``,
+    at most ``STREAM_WINDOW_BYTES`` of shapes (``per_speed`` bytes a speed) ahead of the
+    caller."""
+    how = path.parallelism(system, request)
     processes = how == "processes" and n_workers >= 2 and _fork_available()
     processes = processes and len(speeds) >= PROCESS_MIN_SPEEDS_PER_WORKER * n_workers
     threads = how == "threads" and n_workers >= 2 and len(speeds) > 1

@@ -219,6 +219,35 @@ class DiskSubstructure(Substructure):
         slope[1:] += x[iwr].reshape(nr, nt, *tail)
         return value, slope
 
+    def total_deflection_matrix(self) -> sp.csr_matrix:
+        """R (2 (n_r + 1) n_theta, n_dofs): ``total_deflection`` as one sparse matrix (eq. D.1),
+        rows the value and then the r-slope at (ring, column), ring-major."""
+        iz, itx, ity, iw, iwr = self._deflection_rows
+        nr, nt = self.mesh.n_radial, self.mesh.n_circumferential
+        ring = np.repeat(np.arange(nr + 1), nt)
+        sin = np.tile(np.sin(self.column_angles_rad), nr + 1)
+        cos = np.tile(np.cos(self.column_angles_rad), nr + 1)
+        radius = self.ring_radii_m[ring]
+        n_nodes = (nr + 1) * nt
+        at = np.arange(n_nodes)
+        elastic = at[nt:]
+        rows = [at, at, at, elastic, n_nodes + at, n_nodes + at, n_nodes + elastic]
+        cols = [
+            np.full(n_nodes, iz),
+            np.full(n_nodes, itx),
+            np.full(n_nodes, ity),
+            iw,
+            np.full(n_nodes, itx),
+            np.full(n_nodes, ity),
+            iwr,
+        ]
+        vals = [np.ones(n_nodes), radius * sin, -radius * cos, np.ones(len(iw))]
+        vals += [sin, -cos, np.ones(len(iwr))]
+        return sp.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+            shape=(2 * n_nodes, self.n_dofs),
+        )
+
     def deflection_norms(self, x: NDArray[np.complex128]) -> NDArray[np.float64]:
         """Area-weighted RMS of |total deflection| over rings and columns, per column of x.
 
