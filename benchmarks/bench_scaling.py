@@ -67,9 +67,7 @@ def one(n_disks: int, n_r: int, n_t: int) -> dict[str, float]:
         def post() -> None:  # speed by speed, as campbell() batches a model of this size
             tracker = ModeTracker(system.mass, system=system)
             for modes, r in zip(sets, rpm, strict=True):
-                done = resolve_degenerate_mode_sets(
-                    system, [modes], operators=mass_and_gyroscopic
-                )
+                done = resolve_degenerate_mode_sets(system, [modes], operators=mass_and_gyroscopic)
                 ((_, aligned),) = tracker.add_many(done)
                 modal_results(system, [aligned], [r], keep_shapes=False)
 

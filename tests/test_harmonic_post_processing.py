@@ -265,3 +265,25 @@ def test_the_quarter_turn_test_tells_an_isotropic_block_from_an_anisotropic_one(
     skewed = lateral.scaled[3].tolil()
     skewed[a[0], a[0]] *= 1.01  # one direction stiffer than the other
     assert not cyclic_whirl._commutes(turn, skewed.tocsr())
+
+
+def test_the_assignment_is_the_hungarian_methods_optimum():
+    from scipy.optimize import linear_sum_assignment
+
+    from spindyn.modes.tracking import best_assignment
+
+    rng = np.random.default_rng(7)
+    for trial in range(300):
+        a, b = rng.integers(1, 12, 2)
+        mac = rng.random((a, b))
+        if trial % 2:  # near-diagonal, as between consecutive speeds: the direct path
+            mac = 0.05 * mac
+            if a <= b:
+                mac[np.arange(a), rng.permutation(b)[:a]] = 0.99
+            else:
+                mac[rng.permutation(a)[:b], np.arange(b)] = 0.99
+        rows, cols = best_assignment(mac)
+        ref_rows, ref_cols = linear_sum_assignment(-mac)
+        order = np.argsort(rows)
+        np.testing.assert_array_equal(rows[order], ref_rows)
+        np.testing.assert_array_equal(cols[order], ref_cols)

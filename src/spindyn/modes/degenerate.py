@@ -146,11 +146,13 @@ def _resolved_set(
     else:
         _, gyroscopic = _operators(system, modes, operators)
         gyro_t = np.ascontiguousarray(real_times(gyroscopic, x_t.T).T)
-    for a, b in zip(starts[:-1], starts[1:], strict=True):
-        turn_t = _resolved_cluster(x_t[a:b], mass_t[a:b], gyro_t[a:b]).T
+    sizes = np.diff(starts)
+    for p in np.unique(sizes).tolist():  # the clusters of one size as one stack
+        at = starts[:-1][sizes == p][:, None] + np.arange(p)[None, :]  # (clusters, p) rows
+        turn_t = _resolved_clusters(x_t[at], mass_t[at], gyro_t[at]).transpose(0, 2, 1)
         for block in (x_t, mass_t, velocity_t):
             if block is not None:
-                block[a:b] = turn_t @ block[a:b]
+                block[at] = turn_t @ block[at]
 
     def placed(array: NDArray[np.complex128] | None, new_t: NDArray[np.complex128] | None):
         if array is None or new_t is None:
@@ -183,22 +185,24 @@ def _resolved_set(
     )
 
 
-def _resolved_cluster(
+def _resolved_clusters(
     x_t: NDArray[np.complex128], mass_t: NDArray[np.complex128], gyro_t: NDArray[np.complex128]
 ) -> NDArray[np.complex128]:
-    """The (p, p) change of basis X -> X T of one cluster into the eigenbasis of i X^H G1 X
-    (eq. N.3), from X, M X and G1 X given transposed (p, n): M-orthonormalised (X L^-H; the
-    solver's basis may be skewed), each column then scaled to x^H M x = 1 with its largest
-    entry real > 0."""
-    chol = np.linalg.cholesky(x_t.conj() @ mass_t.T)
-    inv_h = np.linalg.inv(chol).conj().T
-    herm = 1j * (inv_h.conj().T @ (x_t.conj() @ gyro_t.T) @ inv_h)
-    _, rotation = np.linalg.eigh(0.5 * (herm + herm.conj().T))
+    """The (c, p, p) changes of basis X -> X T of c clusters of p modes each into the
+    eigenbasis of i X^H G1 X (eq. N.3), from X, M X and G1 X given transposed (c, p, n):
+    M-orthonormalised (X L^-H; the solver's basis may be skewed), each column then scaled
+    to x^H M x = 1 with its largest entry real > 0."""
+    x_h = x_t.conj()
+    chol = np.linalg.cholesky(x_h @ mass_t.transpose(0, 2, 1))
+    inv_h = np.linalg.inv(chol).conj().transpose(0, 2, 1)
+    herm = 1j * (inv_h.conj().transpose(0, 2, 1) @ (x_h @ gyro_t.transpose(0, 2, 1)) @ inv_h)
+    _, rotation = np.linalg.eigh(0.5 * (herm + herm.conj().transpose(0, 2, 1)))
     turn = inv_h @ rotation
-    new_t, new_m_t = turn.T @ x_t, turn.T @ mass_t
-    modal_mass = np.einsum("qn,qn->q", new_t.real, new_m_t.real) + np.einsum(
-        "qn,qn->q", new_t.imag, new_m_t.imag
+    turn_t = turn.transpose(0, 2, 1)
+    new_t, new_m_t = turn_t @ x_t, turn_t @ mass_t
+    modal_mass = np.einsum("cqn,cqn->cq", new_t.real, new_m_t.real) + np.einsum(
+        "cqn,cqn->cq", new_t.imag, new_m_t.imag
     )
     scale = 1.0 / np.sqrt(np.where(modal_mass > 0, modal_mass, 1.0))
-    peak = new_t[np.arange(new_t.shape[0]), np.argmax(np.abs(new_t), axis=1)]
-    return turn * (scale * np.abs(peak) / np.where(peak == 0, 1.0, peak))[None, :]
+    peak = np.take_along_axis(new_t, np.argmax(np.abs(new_t), axis=2)[:, :, None], axis=2)[..., 0]
+    return turn * (scale * np.abs(peak) / np.where(peak == 0, 1.0, peak))[:, None, :]

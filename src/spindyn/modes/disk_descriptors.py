@@ -18,6 +18,7 @@ from the disk itself (``DiskSubstructure.total_deflection``).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -192,9 +193,7 @@ def count_sign_changes(
     ``NODAL_CIRCLE_THRESHOLD`` of that peak do not count; the count is the number of sign
     changes between consecutive counted samples.
     """
-    xi = np.linspace(0.0, 1.0, PROFILE_SAMPLES_PER_ELEMENT + 1)[1:]
-    lengths = np.diff(radii)
-    h = hermite_cubic(np.broadcast_to(xi, (len(lengths), len(xi))), lengths)[:, 0]  # (e, 4, p)
+    h = _profile_basis(np.ascontiguousarray(radii, dtype=float).tobytes())  # (e, 4, p)
     nodal = np.stack([values[:-1], slopes[:-1], values[1:], slopes[1:]], axis=1)  # (e, 4, k)
     profile = np.einsum("eak,eap->kep", nodal, h).reshape(values.shape[1], -1)  # (k, samples)
     peak = profile[np.arange(len(profile)), np.argmax(np.abs(profile), axis=1)]
@@ -209,3 +208,15 @@ def count_sign_changes(
     prev_sign = np.take_along_axis(sign, np.maximum(before, 0), axis=1)
     changes = significant & (before >= 0) & (sign != prev_sign)
     return np.count_nonzero(changes, axis=1).astype(np.int64)
+
+
+@lru_cache(maxsize=64)
+def _profile_basis(radii_bytes: bytes) -> NDArray[np.float64]:
+    """(elements, 4, samples) Hermite cubic values at the profile samples of every element
+    of the rings ``radii_bytes`` (a disk's mesh: the same at every speed)."""
+    radii = np.frombuffer(radii_bytes, dtype=float)
+    xi = np.linspace(0.0, 1.0, PROFILE_SAMPLES_PER_ELEMENT + 1)[1:]
+    lengths = np.diff(radii)
+    basis = hermite_cubic(np.broadcast_to(xi, (len(lengths), len(xi))), lengths)[:, 0]
+    basis.setflags(write=False)
+    return basis

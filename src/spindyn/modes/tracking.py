@@ -112,8 +112,6 @@ class ModeTracker:
         ``signs``: the modes' energy signs (``spindyn.modes.signature.energy_signs``, eq.
         C.5), one array per set; with them a line is followed through 0 Hz (eq. C.6), without
         them every mode counts as +1."""
-        from scipy.optimize import linear_sum_assignment
-
         sets = list(mode_sets)
         counts = [m.n_modes for m in sets]
         if not sets:
@@ -164,14 +162,13 @@ class ModeTracker:
                 mac = np.abs(cross.T) ** 2 / masses
                 if mirrored is not None:
                     mac = np.where(differ, np.abs(mirrored.T) ** 2 / masses, mac)
-                rows, cols = linear_sum_assignment(-mac)
+                rows, cols = best_assignment(mac)
                 good = mac[rows, cols] >= self.mac_threshold
                 ids[cols[good]] = prev_ids[rows[good]]
             new = np.flatnonzero(ids < 0)
             ids[new] = self.next_track + np.arange(len(new))
             self.next_track += len(new)
-            rows = None if modes.coordinates is None else modes.coordinates
-            self._previous = _Previous(x, mx, ids, kappa, rows)  # type: ignore[arg-type]
+            self._previous = _Previous(x, mx, ids, kappa, modes.coordinates)
             out.append((ids, modes))
         return out
 
@@ -221,6 +218,34 @@ def _common_rows(
         rows.rows, prev_rows.rows, assume_unique=True, return_indices=True
     )
     return at, prev_at
+
+
+def best_assignment(mac: NDArray[np.float64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """(rows, cols) of the one-to-one assignment that maximises the summed MAC (eq. N.4).
+
+    Where each row (or each column, whichever are fewer) has a strictly largest entry and no
+    two share it, those entries are the assignment: every other one has a smaller entry in
+    some row, so it is the unique optimum, the one the Hungarian method finds. Otherwise the
+    minimum-weight full matching of the complete bipartite graph with weights 2 - MAC
+    (``scipy.sparse.csgraph``, LAPJVsp; scipy.optimize's Hungarian method would cost 0.2 s
+    of import) decides: a full matching of the fewer side has a fixed number of pairs, so
+    it minimises sum(2 - MAC) exactly where the sum of MAC is largest."""
+    wide = mac.shape[0] <= mac.shape[1]
+    short = mac if wide else mac.T
+    if short.shape[0] and short.shape[1] >= 2:
+        best = np.argmax(short, axis=1)
+        top = short[np.arange(short.shape[0]), best]
+        second = np.partition(short, -2, axis=1)[:, -2]
+        if np.all(top > second) and len(np.unique(best)) == len(best):
+            mine = np.arange(short.shape[0])
+            return (mine, best) if wide else (best, mine)
+    from scipy.sparse.csgraph import min_weight_full_bipartite_matching
+
+    if mac.size == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    weights = sp.csr_matrix(2.0 - np.clip(mac, 0.0, 1.0))  # every entry >= 1: an edge
+    rows, cols = min_weight_full_bipartite_matching(weights)
+    return rows.astype(np.int64), cols.astype(np.int64)
 
 
 def _mass_products(
