@@ -107,17 +107,18 @@ from spindyn.cli.common import load_model_arg
 from spindyn.modes.tracking import ModeTracker
 from spindyn.plotting import plot_campbell
 from spindyn.results import CsvStream
-from spindyn.solvers.sweep import sweep_modes
+from spindyn.solvers.harmonic_modes import mass_and_gyroscopic
+from spindyn.solvers.sweep import iter_sweep_modes
 mark("imports (analysis, plotting)")
 class A: model = EXAMPLE; set = []
 model = load_model_arg(A); system = model.build_system()
 mark("model load + build")
 speeds = np.linspace(0.0, 10000.0, 101)
-raw = sweep_modes(system, list(analysis.rpm_to_rad_s(speeds)), 45)
-mark("sweep_modes (solver, 101 speeds, 45 modes)")
-sets = analysis.resolve_degenerate_mode_sets(system, raw)
+raw = list(iter_sweep_modes(system, list(analysis.rpm_to_rad_s(speeds)), 45, harmonic_shapes=True))
+mark("sweep (solver, 101 speeds, 45 modes, kept in harmonic coordinates as campbell does)")
+sets = analysis.resolve_degenerate_mode_sets(system, raw, operators=mass_and_gyroscopic)
 mark("degenerate resolution")
-tracked = ModeTracker(system.mass).add_many(sets)
+tracked = ModeTracker(system.mass, system=system).add_many(sets)
 kept = [m.subset(analysis._lowest(m, 30)) for _, m in tracked]
 mark("tracking")
 results = analysis.modal_results(system, kept, list(speeds), keep_shapes=False)
@@ -128,7 +129,7 @@ for r, (ids, _) in zip(results, tracked):
 stream.commit()
 mark("CSV")
 result = analysis.campbell(system, speeds, n_modes=30, keep_modal_results=False)
-mark("campbell() again, end to end in-process")
+mark("campbell() again, end to end in-process (workers resolve and name, parent tracks)")
 ax = plot_campbell(result)
 ax.figure.savefig(OUT + ".png", dpi=120)
 mark("plot + save PNG")

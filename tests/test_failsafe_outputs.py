@@ -241,6 +241,30 @@ def test_speed_count_bounded_by_memory(
     assert not out.exists()
 
 
+def test_a_streamed_campbell_is_bounded_by_its_records_only(
+    tmp_path: Path, capsys, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Without --color-by log-dec or --critical a Campbell sweep keeps no shapes: 5000 speeds
+    fit in 1 GiB (records of ~1 kB a mode), kept shapes of them do not."""
+    import spindyn.analysis
+
+    monkeypatch.setattr(resources, "available_memory_bytes", lambda: 2**30)
+    argv = ["campbell", str(HDD_EXAMPLE), "--rpm", "0:10000:5000", *COARSE]
+    out = tmp_path / "o"
+    _refused([*argv, "--color-by", "log-dec", "--out", str(out)], capsys, "--rpm", "5000 speeds")
+    assert not out.exists()
+
+    class Solving(Exception):
+        pass
+
+    def solving(*args, **kwargs):
+        raise Solving
+
+    monkeypatch.setattr(spindyn.analysis, "campbell", solving)
+    with pytest.raises(Solving):  # past the check: it got as far as solving
+        cli.main([*argv, "--out", str(tmp_path / "p")])
+
+
 def test_speed_bound_scales_with_memory_and_model_size() -> None:
     per = resources.bytes_per_speed(485, 26)
     assert per == 26 * (2 * 485 * 16 + resources.PER_MODE_RECORD_BYTES)

@@ -136,12 +136,14 @@ def check_speed_count(
     *,
     option: str = "--rpm",
     available_bytes: int | None = None,
+    keep_shapes: bool = True,
 ) -> None:
-    """Raise InputError naming ``option`` if ``n_speeds`` speeds' results would not fit."""
+    """Raise InputError naming ``option`` if ``n_speeds`` speeds' results would not fit
+    (``keep_shapes`` False: a streamed sweep that keeps only the records)."""
     available = available_memory_bytes() if available_bytes is None else available_bytes
-    most = max_speed_count(n_dofs, n_modes, available)
+    most = max_speed_count(n_dofs, n_modes, available, keep_shapes=keep_shapes)
     if n_speeds > most:
-        need = n_speeds * bytes_per_speed(n_dofs, n_modes)
+        need = n_speeds * bytes_per_speed(n_dofs, n_modes, keep_shapes=keep_shapes)
         raise InputError(
             f"{option}: {n_speeds} speeds of {n_modes} modes x {n_dofs} DOFs need about "
             f"{format_bytes(need)} of memory, {format_bytes(available)} available; fix: use at "

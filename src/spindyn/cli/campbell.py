@@ -83,9 +83,10 @@ def run(args: argparse.Namespace) -> int:
     with open_outputs(args.out) as outputs:  # checked and created before any solving
         system = model.build_system()
         n_solved = args.modes + max(TRACKING_MARGIN_MODES, args.modes // 2)
-        check_resources(args, system, len(speeds), n_solved)
-        # log-dec colouring follows lines between speeds: it needs the modes themselves
+        # log-dec colouring follows lines between speeds: it needs the modes themselves;
+        # otherwise the sweep is streamed and keeps only the records of its modes
         keep = args.color_by == "log-dec" or args.critical
+        check_resources(args, system, len(speeds), n_solved, keep_shapes=keep)
         update, close = progress_bar(show_progress(args))
         update = import_plotting_on_first_call(update)
         # rows streamed while solving to an unnamed file (nothing in --out until the end);

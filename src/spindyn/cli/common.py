@@ -168,14 +168,19 @@ def sweep_speeds(args: argparse.Namespace, model: Any) -> np.ndarray:
 
 
 def check_resources(
-    args: argparse.Namespace, system: Any, n_speeds: int = 1, n_modes: int | None = None
+    args: argparse.Namespace,
+    system: Any,
+    n_speeds: int = 1,
+    n_modes: int | None = None,
+    keep_shapes: bool = True,
 ) -> None:
     """Before solving: the dense solver's memory (``--solver dense``) and the memory of
-    ``n_speeds`` speeds' results (``n_modes`` solved modes each, default ``--modes``)."""
+    ``n_speeds`` speeds' results (``n_modes`` solved modes each, default ``--modes``; only
+    their records where ``keep_shapes`` is False: a streamed sweep)."""
     if getattr(args, "solver", "auto") == "dense":
         check_dense_fits(int(system.n_dofs))
     modes = int(n_modes if n_modes is not None else getattr(args, "modes", 1))
-    check_speed_count(n_speeds, int(system.n_dofs), modes, option="--rpm")
+    check_speed_count(n_speeds, int(system.n_dofs), modes, option="--rpm", keep_shapes=keep_shapes)
 
 
 def check_modes(args: argparse.Namespace) -> None:
