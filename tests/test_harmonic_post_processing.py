@@ -202,6 +202,8 @@ def test_modes_in_harmonic_coordinates_run_in_processes():
 
 
 def test_a_large_isotropic_lateral_block_has_its_whirl_half_and_its_modes(monkeypatch):
+    """Its half (eq. S.21) gives the modes of the whole block, and each pair at rest exactly
+    double; it is what the block's reduced basis (eq. S.23) is built on."""
     model = load_model_with_overrides(HDD_EXAMPLE, ["disks.*.mesh.n_radial=14"])
     system = model.build_system()
     dec = harmonic_transformation(system)
@@ -210,7 +212,8 @@ def test_a_large_isotropic_lateral_block_has_its_whirl_half_and_its_modes(monkey
     whole = type(lateral)(**{**lateral.__dict__, "whirl": None})
     for w in (0.0, 700.0):
         certified = sweep_modes(system, [w], 45, n_workers=1)[0]
-        lam_half, _, _ = _block_modes(lateral, w, 20, True)
+        omega, _ = cyclic_whirl.whirl_modes(lateral.whirl, w, 20)
+        lam_half = 1j * omega
         with monkeypatch.context() as patch:  # the whole block, dense (eq. S.7)
             patch.setattr(cyclic, "DENSE_BLOCK_MAX_DOFS", 10**4)
             lam_whole, _, _ = _block_modes(whole, w, 20, True)
@@ -226,8 +229,8 @@ def test_a_large_isotropic_lateral_block_has_its_whirl_half_and_its_modes(monkey
             np.abs(f_half[inside] - certified.frequencies_hz[nearest]) <= bound * f_half[inside]
         )
     # at rest the half gives each forward/backward pair as one double frequency
-    lam_rest, _, _ = _block_modes(lateral, 0.0, 20, True)
-    f = np.sort(lam_rest.imag)
+    omega_rest, _ = cyclic_whirl.whirl_modes(lateral.whirl, 0.0, 20)
+    f = np.sort(omega_rest)
     np.testing.assert_allclose(f[0::2][:9], f[1::2][:9], rtol=1e-12)
 
 

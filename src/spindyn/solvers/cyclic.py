@@ -121,6 +121,7 @@ def _block_modes(
     n_modes: int,
     conservative: bool,
     half: WhirlHalf | None = None,
+    whole_half: bool = False,
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.float64]]:
     """Lowest oscillatory (lambda, shapes) and rigid-body shapes of one block, in SI units;
     ``half``: the block's whirl half (eq. S.21), used where it is conservative."""
@@ -128,7 +129,12 @@ def _block_modes(
     limit = 2.0 * np.pi * RIGID_BODY_FREQUENCY_HZ
     if half is None and block.disk < 0:
         half = block.whirl
-    if conservative and half is not None:
+    # a mixed block above the dense size is solved whole, by eqs. S.8-S.9 (0.23 s against
+    # 0.4 s for its dense half at 868 DOF, 0.5 s against 2.5 s at 1 600), except where its
+    # half is asked for (``whole_half``: the training of its reduced basis, eq. S.23, whose
+    # pairs at rest must come out exactly double)
+    dense_half = whole_half or block.disk >= 0 or block.size <= DENSE_BLOCK_MAX_DOFS
+    if conservative and half is not None and dense_half:
         whirl = whirl_modes(half, spin_speed_rad_s, n_modes)
         if whirl is not None and whirl[0][0] >= limit:
             return (1j * whirl[0]).astype(complex), whirl[1] / w[:, None], np.zeros((block.size, 0))
@@ -241,9 +247,10 @@ def solve_cyclic(
         )
 
 
-def _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral):
+def _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral, whole_half=False):
     """Modes of every block that can contribute (eq. S.19): (found, rigid), or None if the
-    reduced lateral modes (eq. S.23) are not certified (eqs. S.24-S.25)."""
+    reduced lateral modes (eq. S.23) are not certified (eqs. S.24-S.25); ``whole_half``:
+    large isotropic mixed blocks by their dense half (eq. S.21), as training asks."""
     members: dict[int, list[int]] = defaultdict(list)
     for i, block in enumerate(dec.blocks):
         members[block.twin].append(i)
@@ -308,7 +315,9 @@ def _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral):
         else:
             i += 1
             half = disk_whirl_half(dec, t) if block.disk >= 0 and block.conservative else None
-            modes_t = _block_modes(block, spin_speed_rad_s, n_modes, block.conservative, half)
+            modes_t = _block_modes(
+                block, spin_speed_rad_s, n_modes, block.conservative, half, whole_half
+            )
             solved.append((t, modes_t))
         for u, (lam, shapes, phi) in solved:
             for b in members[u]:
@@ -359,7 +368,7 @@ def train_lateral_basis(
     weights = decomposition.blocks[index].weights
 
     def full_solve(i: int) -> tuple[list, ModeSet]:  # type: ignore[type-arg]
-        blocks = _solve_blocks(decomposition, speeds[i], n_modes, None)
+        blocks = _solve_blocks(decomposition, speeds[i], n_modes, None, whole_half=True)
         assert blocks is not None
         modes = _assemble_modes(
             system, decomposition, speeds[i], n_modes, blocks[0], blocks[1], harmonic
