@@ -177,6 +177,7 @@ def _harmonic_naming(
     rows: HarmonicRows,
     cache: dict,  # type: ignore[type-arg]
 ) -> HarmonicNaming:
+    """``harmonic_naming`` made: the blocks' operators side by side (eq. N.7)."""
     dec = decomposition_of(system)
     blocks = [_block_operators(system, parts, dec, b, cache["blocks"]) for b in rows.blocks]
     mapped = sp.hstack([t for t, _ in blocks], format="csr") if blocks else None
@@ -185,14 +186,13 @@ def _harmonic_naming(
         format="csr",
     )
     assert mapped is not None
-    out = HarmonicNaming(
+    return HarmonicNaming(
         forms=forms,
         disks=tuple(_disk_expansion(disk, dec, mapped[sl], rows.rows) for disk, sl in parts.disks),
         whirl_x=mapped[parts.whirl_x],
         whirl_y=mapped[parts.whirl_y],
         whirl_weight=parts.whirl_weight,
     )
-    return out
 
 
 def _block_operators(
