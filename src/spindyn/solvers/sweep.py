@@ -40,8 +40,11 @@ Progress = Callable[[int, int], None]
 PROCESS_MIN_SPEEDS_PER_WORKER = 8
 """Below this many speeds per worker a process pool costs more than it saves."""
 
-PROCESS_CHUNKS_PER_WORKER = 4
-"""Contiguous chunks of speeds per worker (fewer round trips; progress still moves)."""
+PROCESS_CHUNKS_PER_WORKER = 2
+"""Contiguous chunks of speeds per worker (fewer round trips; progress still moves). Two,
+not more: the pool's call queue holds one chunk beyond the running ones and is refilled by a
+thread of the caller, which the caller's own work (tracking, an import) can hold up; with
+large chunks the workers do not wait for it (0.1 s of the example's 101-speed sweep)."""
 
 _WORKER_SOLVE: Callable[[float], Any] | None = None
 """The per-speed solve a forked worker inherits (set in the parent just before forking)."""
