@@ -25,14 +25,22 @@ class AssemblyPattern:
     def __init__(self, element_dofs: NDArray[np.int64], n_dofs: int) -> None:
         dofs = np.asarray(element_dofs, dtype=np.int64)
         n_el, n_e = dofs.shape
-        rows = np.broadcast_to(dofs[:, :, None], (n_el, n_e, n_e)).ravel()
-        cols = np.broadcast_to(dofs[:, None, :], (n_el, n_e, n_e)).ravel()
-        self.keep = np.flatnonzero((rows >= 0) & (cols >= 0))
-        keys = rows[self.keep] * n_dofs + cols[self.keep]
-        unique, self.slot = np.unique(keys, return_inverse=True)
-        self.indices = (unique % n_dofs).astype(np.int32 if n_dofs < 2**31 else np.int64)
-        counts = np.bincount(unique // n_dofs, minlength=n_dofs)
-        self.indptr = np.concatenate([[0], np.cumsum(counts)]).astype(self.indices.dtype)
+        full = (n_el, n_e, n_e)
+        valid = dofs >= 0
+        kept = valid[:, :, None] & valid[:, None, :]
+        self.keep = np.flatnonzero(kept)
+        r = np.broadcast_to(dofs[:, :, None], full)[kept]  # no (n_el, n_e, n_e) copies
+        c = np.broadcast_to(dofs[:, None, :], full)[kept]
+        # the pattern by scipy's COO -> CSR (duplicates summed, columns sorted in each row),
+        # then each entry's slot by binary search in the row-major keys of the pattern
+        pattern = sp.csr_matrix((np.ones(len(r), dtype=np.int8), (r, c)), shape=(n_dofs, n_dofs))
+        pattern.sum_duplicates()
+        index_type = np.int32 if n_dofs < 2**31 else np.int64
+        self.indices = pattern.indices.astype(index_type)
+        self.indptr = pattern.indptr.astype(index_type)
+        pattern_rows = np.repeat(np.arange(n_dofs, dtype=np.int64), np.diff(pattern.indptr))
+        pattern_keys = pattern_rows * n_dofs + pattern.indices
+        self.slot = np.searchsorted(pattern_keys, r * n_dofs + c)
         self.shape = (n_dofs, n_dofs)
         self.entries_per_element = n_e * n_e
         self.n_elements = n_el

@@ -34,7 +34,13 @@ from spindyn.model.schema import (
 )
 from spindyn.substructures.base import Substructure
 from spindyn.substructures.beam import BeamSection, BeamSubstructure, build_beam
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.substructures.disk import (
+    DiskGeometry,
+    DiskMesh,
+    DiskSubstructure,
+    build_disk,
+    renamed_disk,
+)
 from spindyn.substructures.rigid_body import build_rigid_body
 from spindyn.synthesis import Tie, fix_node, synthesize
 from spindyn.system import SpinningSystem
@@ -225,17 +231,26 @@ def build_parts(spec: ModelSpec, source: str | os.PathLike[str] = "<model>") -> 
             fixed += fix_node(b.name, beam.node_at(z_m), LATERAL_KINDS)
             fixed += fix_node(b.name, RIGID_NODE, (Z,))
 
+    identical: dict[tuple, DiskSubstructure] = {}  # type: ignore[type-arg]
     for i, d in enumerate(spec.disks):
 
         def make_disk(d: Any = d) -> Substructure:
-            return build_disk(
+            geometry = DiskGeometry(d.inner_radius_m, d.outer_radius_m, d.thickness_m)
+            material = _material(spec, d.material)
+            mesh = DiskMesh(d.mesh.n_radial, d.mesh.n_circumferential, d.mesh.radial_grading)
+            key = (geometry, material, mesh, bool(d.nonlinear), float(d.angle_offset_rad))
+            if key in identical:  # the disks of a stack are usually alike: assembled once
+                return renamed_disk(identical[key], d.name)
+            disk = build_disk(
                 d.name,
-                DiskGeometry(d.inner_radius_m, d.outer_radius_m, d.thickness_m),
-                _material(spec, d.material),
-                DiskMesh(d.mesh.n_radial, d.mesh.n_circumferential, d.mesh.radial_grading),
+                geometry,
+                material,
+                mesh,
                 nonlinear=d.nonlinear,
                 angle_offset_rad=d.angle_offset_rad,
             )
+            identical[key] = disk
+            return disk
 
         disk = _guarded(source, f"disks[{i}]", make_disk)
         subs.append(disk)

@@ -10,7 +10,7 @@ prestress (spindyn.elements.membrane). The matrices follow eqs. D.8-D.10, E.3, P
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -441,6 +441,24 @@ def build_disk(
         node_radius_m=np.repeat(radii[1:], nt),
         node_angle_rad=np.tile(angles[:-1], nr),
     )
+
+
+def renamed_disk(disk: DiskSubstructure, name: str) -> DiskSubstructure:
+    """A disk identical to ``disk`` (geometry, material, mesh, stiffening, angle offset) named
+    ``name``: its matrices shared rather than assembled again (made read-only, so that no one
+    changes one disk's through the other's), its DOFs named for it."""
+    for matrix in (
+        disk.mass,
+        disk.damping,
+        disk.gyroscopic_per_rad_s,
+        disk.stiffness,
+        disk.stiffness_per_rad_s2,
+    ):
+        for array in (matrix.data, matrix.indices, matrix.indptr):
+            array.setflags(write=False)
+    nt = disk.mesh.n_circumferential
+    dofs = DofMap.build(name, disk.mesh.n_radial * nt, DISK_NODAL_KINDS, rigid_kinds=RIGID_KINDS)
+    return replace(disk, name=name, dofs=dofs)
 
 
 def disk_only_system(disks: Sequence[DiskSubstructure]) -> SpinningSystem:
