@@ -135,10 +135,9 @@ def descriptors_from_coefficients(
     n_modes = coef.shape[2]
     k = np.asarray(harmonics, dtype=np.int64)
     first, positive, negative = _harmonic_bins(k)
-    weights = disk.ring_area_weights_m2
-    power = np.tensordot(weights, coef.real**2 + coef.imag**2, axes=(0, 0))  # (bins, k)
-    total = power.sum(axis=0)
-    norms = np.sqrt(total / weights.sum())  # Parseval: the mean over theta of |w|^2
+    power = np.tensordot(disk.ring_area_weights_m2, coef.real**2 + coef.imag**2, axes=(0, 0))
+    total = power.sum(axis=0)  # power: (bins, k)
+    norms = norms_from_coefficients(disk, coef)
     per_n = np.zeros((len(first), n_modes))
     np.add.at(per_n, np.abs(k), power)
     n = np.argmax(per_n, axis=0)
@@ -162,6 +161,17 @@ def descriptors_from_coefficients(
         harmonic_fraction=np.where(empty, 0.0, fraction),
         deflection_norm=np.where(empty, 0.0, norms),
     )
+
+
+def norms_from_coefficients(
+    disk: DiskSubstructure, coef: NDArray[np.complex128]
+) -> NDArray[np.float64]:
+    """``DiskModeDescriptor.deflection_norm`` of every mode from its ring expansion ``coef``
+    (n_r + 1, bins, k), by Parseval: the mean over theta of |w|^2 is the sum over k of
+    |c_k|^2."""
+    weights = disk.ring_area_weights_m2
+    power = np.tensordot(weights, (coef.real**2 + coef.imag**2).sum(axis=1), axes=(0, 0))
+    return np.asarray(np.sqrt(power / weights.sum()))
 
 
 def disk_mode_descriptor(disk: DiskSubstructure, x_disk: ArrayLike) -> DiskModeDescriptor:

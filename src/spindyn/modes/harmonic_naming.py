@@ -24,10 +24,10 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from spindyn.modes.disk_descriptors import descriptors_from_coefficients
+from spindyn.modes.disk_descriptors import descriptors_from_coefficients, norms_from_coefficients
 from spindyn.modes.energy import ModeEnergy, energy_from_forms
 from spindyn.modes.labels import DiskLabels, disk_mode_mask, labels_of
-from spindyn.modes.stacked import KIND_GROUPS, StackedParts, stacked_parts
+from spindyn.modes.stacked import KIND_GROUPS, StackedParts, stacked_parts, whirl_power
 from spindyn.modeset import HarmonicRows, ModeSet
 from spindyn.results import ModeLabel
 from spindyn.solvers.harmonic import HarmonicDecomposition
@@ -102,9 +102,7 @@ class HarmonicNaming:
     def whirl_amplitudes(
         self, y: NDArray[np.complex128]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        a, b = self.whirl_x @ y, 1j * (self.whirl_y @ y)
-        w = self.whirl_weight
-        return np.asarray(w @ (np.abs(a + b) ** 2)), np.asarray(w @ (np.abs(a - b) ** 2))
+        return whirl_power(self.whirl_x @ y, self.whirl_y @ y, self.whirl_weight)
 
 
 def describe_in_harmonic_coordinates(
@@ -130,7 +128,7 @@ def describe_in_harmonic_coordinates(
         expansions = [d.coefficients(y[:, chosen]) for d in ops.disks]
         norms = np.array(
             [
-                _deflection_norms(d.disk, value)
+                norms_from_coefficients(d.disk, value)
                 for d, (value, _) in zip(ops.disks, expansions, strict=True)
             ]
         )
@@ -144,13 +142,6 @@ def describe_in_harmonic_coordinates(
                 descriptors.set(chosen[mine], desc)
     forward, backward = ops.whirl_amplitudes(y)
     return energy, labels_of(modes, energy, is_disk_mode, descriptors, forward, backward)
-
-
-def _deflection_norms(disk: DiskSubstructure, value: NDArray[np.complex128]) -> NDArray:
-    """Area-weighted RMS of the total deflection from its ring expansion (Parseval)."""
-    weights = disk.ring_area_weights_m2
-    power = np.tensordot(weights, (value.real**2 + value.imag**2).sum(axis=1), axes=(0, 0))
-    return np.sqrt(power / weights.sum())
 
 
 def harmonic_naming(
@@ -179,13 +170,12 @@ def _harmonic_naming(
 ) -> HarmonicNaming:
     """``harmonic_naming`` made: the blocks' operators side by side (eq. N.7)."""
     dec = decomposition_of(system)
-    blocks = [_block_operators(system, parts, dec, b, cache["blocks"]) for b in rows.blocks]
-    mapped = sp.hstack([t for t, _ in blocks], format="csr") if blocks else None
+    blocks = [_block_operators(parts, dec, b, cache["blocks"]) for b in rows.blocks]
+    mapped = sp.hstack([t for t, _ in blocks], format="csr")
     forms = sp.vstack(
         [sp.block_diag([f[i] for _, f in blocks], format="csr") for i in range(N_FORMS)],
         format="csr",
     )
-    assert mapped is not None
     return HarmonicNaming(
         forms=forms,
         disks=tuple(_disk_expansion(disk, dec, mapped[sl], rows.rows) for disk, sl in parts.disks),
@@ -196,7 +186,6 @@ def _harmonic_naming(
 
 
 def _block_operators(
-    system: SpinningSystem,
     parts: StackedParts,
     dec: HarmonicDecomposition,
     index: int,
@@ -223,8 +212,8 @@ def _block_operators(
         return mapped, forms
     applied = sp.csr_matrix(parts.operator @ mapped)  # [M_b; K_b; M_k] T Q_b
     row_sets = [
-        *((0, parts.by_category[c].indices) for c in range(len(CATEGORIES))),
-        *((n, parts.by_category[c].indices) for c in range(len(CATEGORIES))),
+        *((0, np.flatnonzero(parts.category_of_row == c)) for c in range(len(CATEGORIES))),
+        *((n, np.flatnonzero(parts.category_of_row == c)) for c in range(len(CATEGORIES))),
         *((2 * n, rows) for rows in parts.kind_rows),
     ]
     forms = []

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import weakref
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -41,38 +40,27 @@ class StackedParts:
     ----------
     transformation : T (n_local, n_dofs), x = T q.
     operator : A = [M_b; K_b; M_k] (3 n_local, n_local), see the module docstring.
-    by_category : (len(CATEGORIES), n_local) 0/1 indicator of each row's part category.
-    by_kind_group : (len(KIND_GROUPS), n_local) 0/1 indicator of the rows of each kind group
-        of the non-bearing parts.
+    category_of_row : (n_local,) index into CATEGORIES of each row's part.
     whirl_x, whirl_y, whirl_weight : rows of the (x, y) whirl pairs of the rotating non-disk
         parts and their weights (mean of the two mass diagonals), eq. N.2.
     disks : (disk substructure, its rows) of every disk.
     part_rows : (first row, end row, category index) of every part.
-    kind_rows : the rows of each kind group.
+    kind_rows : the rows of each kind group of the non-bearing parts.
     """
 
     transformation: sp.csr_matrix
     operator: sp.csr_matrix
-    by_category: sp.csr_matrix
-    by_kind_group: sp.csr_matrix
+    category_of_row: NDArray[np.int64]
     whirl_x: NDArray[np.int64]
     whirl_y: NDArray[np.int64]
     whirl_weight: NDArray[np.float64]
     disks: tuple[tuple[DiskSubstructure, slice], ...]
-    part_rows: tuple[tuple[int, int, int], ...] = ()
-    kind_rows: tuple[NDArray[np.int64], ...] = ()
+    part_rows: tuple[tuple[int, int, int], ...]
+    kind_rows: tuple[NDArray[np.int64], ...]
 
     @property
     def n_local(self) -> int:
         return int(self.transformation.shape[0])
-
-    @cached_property
-    def category_of_row(self) -> NDArray[np.int64]:
-        """(n_local,) index into CATEGORIES of each row's part."""
-        out = np.empty(self.n_local, dtype=np.int64)
-        for start, stop, category in self.part_rows:
-            out[start:stop] = category
-        return out
 
     def expand(self, shapes: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """x = T q for every column of ``shapes`` (n_dofs, k) -> (n_local, k), C-ordered."""
@@ -89,7 +77,7 @@ class StackedParts:
         yf = (self.operator @ xf).reshape(3, n, -1)
         # sums over rows of Re(conj(x) y) = x_re y_re + x_im y_im, part by part (contiguous
         # rows, streamed by einsum: no (n, 2k) temporary), the (re, im) pairs added after
-        kinetic = np.zeros((self.by_category.shape[0], xf.shape[1]))
+        kinetic = np.zeros((len(CATEGORIES), xf.shape[1]))
         strain = np.zeros_like(kinetic)
         for start, stop, category in self.part_rows:
             rows = slice(start, stop)
@@ -109,11 +97,18 @@ class StackedParts:
     ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Summed weighted |x_u + i x_v|^2 (forward) and |x_u - i x_v|^2 (backward) of the
         rotating non-disk parts' whirl pairs (eq. N.2), per column of stacked x."""
-        a, b = x[self.whirl_x], 1j * x[self.whirl_y]
-        w = self.whirl_weight
-        forward = w @ (np.abs(a + b) ** 2)
-        backward = w @ (np.abs(a - b) ** 2)
-        return np.asarray(forward), np.asarray(backward)
+        return whirl_power(x[self.whirl_x], x[self.whirl_y], self.whirl_weight)
+
+
+def whirl_power(
+    x_u: NDArray[np.complex128], x_v: NDArray[np.complex128], weight: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """sum_j w_j |x_u + i x_v|^2 (forward) and sum_j w_j |x_u - i x_v|^2 (backward) over the
+    whirl pairs j (rows of ``x_u``, ``x_v``), per column (eq. N.2)."""
+    a, b = x_u, 1j * x_v
+    forward = weight @ (np.abs(a + b) ** 2)
+    backward = weight @ (np.abs(a - b) ** 2)
+    return np.asarray(forward), np.asarray(backward)
 
 
 def real_times(matrix: sp.csr_matrix, x: NDArray[np.complex128]) -> NDArray[np.complex128]:
@@ -193,14 +188,7 @@ def _build(system: SpinningSystem) -> StackedParts:
     coo = mass_b.tocoo()
     same = (kind_of_row[coo.row] >= 0) & (kind_of_row[coo.row] == kind_of_row[coo.col])
     mass_k = sp.csr_matrix((coo.data[same], (coo.row[same], coo.col[same])), shape=mass_b.shape)
-    cat_ind = sp.csr_matrix(
-        (np.ones(n_local), (category, np.arange(n_local))), shape=(len(CATEGORIES), n_local)
-    )
     g_rows = [np.concatenate(r) if r else np.zeros(0, np.int64) for r in group_rows]
-    g_of = np.repeat(np.arange(len(KIND_GROUPS)), [len(r) for r in g_rows])
-    kind_ind = sp.csr_matrix(
-        (np.ones(len(g_of)), (g_of, np.concatenate(g_rows))), shape=(len(KIND_GROUPS), n_local)
-    )
 
     def cat(parts: list) -> NDArray:  # type: ignore[type-arg]
         return np.concatenate(parts) if parts else np.zeros(0)
@@ -208,8 +196,7 @@ def _build(system: SpinningSystem) -> StackedParts:
     return StackedParts(
         transformation=system.transformation.tocsr(),
         operator=sp.vstack([mass_b, stiff_b, mass_k], format="csr"),
-        by_category=cat_ind,
-        by_kind_group=kind_ind,
+        category_of_row=category,
         whirl_x=cat(wx).astype(np.int64),
         whirl_y=cat(wy).astype(np.int64),
         whirl_weight=cat(ww).astype(float),
