@@ -82,8 +82,9 @@ def resolve_degenerate_mode_sets(
 
     Per set, the columns of all its clusters are gathered once, transposed (each cluster's
     shapes a contiguous block of rows), with M X and G1 X (from the set's ``mass_shapes`` and
-    ``velocity_shapes`` where it has them, else two sparse products); per cluster the small
-    Cholesky factor, Hermitian eigenproblem and rotation; then scattered back once.
+    ``velocity_shapes`` where it has them, else two sparse products); the clusters of one
+    size as one stack of small Cholesky factors, Hermitian eigenproblems and rotations; then
+    scattered back once.
     ``overwrite``: the caller owns the sets' shape arrays, whose cluster columns are then
     rotated in place (no copy of the shapes); ``mass_shapes``, ``velocity_shapes`` and
     ``energy_signs`` are rotated with them. ``operators``: M and G1 in the coordinates of

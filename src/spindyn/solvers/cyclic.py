@@ -14,7 +14,6 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -345,7 +344,6 @@ def train_lateral_basis(
     spin_speeds_rad_s: Sequence[float],
     n_modes: int,
     harmonic: bool = False,
-    n_workers: int = 1,
 ) -> tuple[LateralBasis | None, dict[int, ModeSet]]:
     """Reduced basis of the lateral block for a sweep (eq. S.23) and the full solves made
     for it.
@@ -353,10 +351,9 @@ def train_lateral_basis(
     The speeds at ``TRAINING_POSITIONS`` of the sorted sweep are solved in full
     (``solve_cyclic``); their global cut-offs fix how many lateral half-shapes each
     contributes. Returns (basis or None, {index into spin_speeds_rad_s: ModeSet}) so that the
-    sweep reuses the training solves (in harmonic coordinates if ``harmonic``; on
-    ``n_workers`` threads for a large model); None if the
-    sweep has fewer than
-    ``LATERAL_BASIS_MIN_SPEEDS`` speeds or no isotropic conservative lateral block.
+    sweep reuses the training solves (in harmonic coordinates if ``harmonic``); None if the
+    sweep has fewer than ``LATERAL_BASIS_MIN_SPEEDS`` speeds or no isotropic conservative
+    lateral block.
     """
     speeds = np.asarray(spin_speeds_rad_s, dtype=float)
     index = lateral_block_index(decomposition)
@@ -367,24 +364,15 @@ def train_lateral_basis(
     solved, training = {}, []
     weights = decomposition.blocks[index].weights
 
-    def full_solve(i: int) -> tuple[list, ModeSet]:  # type: ignore[type-arg]
-        blocks = _solve_blocks(decomposition, speeds[i], n_modes, None, whole_half=True)
-        assert blocks is not None
-        modes = _assemble_modes(
-            system, decomposition, speeds[i], n_modes, blocks[0], blocks[1], harmonic
-        )
-        return blocks[0], modes
-
     with blas_threads(1):
-        if n_workers >= 2 and system.n_dofs >= CYCLIC_PARALLEL_MIN_DOFS:
-            with ThreadPoolExecutor(n_workers) as pool:  # large blocks: LAPACK frees the GIL
-                done = list(pool.map(full_solve, picks))
-        else:
-            done = [full_solve(i) for i in picks]
-        for i, (found, modes) in zip(picks, done, strict=True):
-            solved[i] = modes
-            lam, shapes = next((lam, x) for lam, b, x in found if b == index)
-            cutoff_hz = float(modes.frequencies_hz[-1])
+        for i in picks:
+            blocks = _solve_blocks(decomposition, speeds[i], n_modes, None, whole_half=True)
+            assert blocks is not None
+            solved[i] = _assemble_modes(
+                system, decomposition, speeds[i], n_modes, blocks[0], blocks[1], harmonic
+            )
+            lam, shapes = next((lam, x) for lam, b, x in blocks[0] if b == index)
+            cutoff_hz = float(solved[i].frequencies_hz[-1])
             training.append((speeds[i], lam.imag, shapes * weights[:, None], cutoff_hz))
         basis = build_lateral_basis(decomposition, training)
     return basis, solved
@@ -469,7 +457,7 @@ class CyclicSolver:
                 "bearings, or a coupling above the tolerance of eq. S.18)"
             )
         lateral, trained = train_lateral_basis(
-            system, dec, spin_speeds_rad_s, request.n_modes, request.harmonic_shapes, n_workers
+            system, dec, spin_speeds_rad_s, request.n_modes, request.harmonic_shapes
         )
         by_speed = {spin_speeds_rad_s[i]: modes for i, modes in trained.items()}
         return CyclicState(dec, lateral, by_speed)

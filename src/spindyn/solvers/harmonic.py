@@ -154,12 +154,12 @@ class HarmonicDecomposition:
     is_conservative: bool
     _columns: dict[int, sp.csc_matrix] = field(default_factory=dict, compare=False, repr=False)
     small_problems: dict[int, object] = field(default_factory=dict, compare=False, repr=False)
+    """Cache of the speed-independent parts of the small blocks (``cyclic_batch``, eq. S.26)."""
     whirl_halves: dict[int, WhirlHalf | None] = field(
         default_factory=dict, compare=False, repr=False
     )
     """Cache of the whirl halves of the single-disk blocks made on first use
     (``disk_whirl_half``, eq. S.21)."""
-    """Cache of the speed-independent parts of the small blocks (``cyclic_batch``, eq. S.26)."""
 
     def block_basis(self, index: int) -> sp.csc_matrix:
         """Q restricted to block ``index``'s coordinates (cached)."""
