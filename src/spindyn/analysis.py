@@ -26,7 +26,7 @@ from spindyn.modes.tracking import ModeTracker
 from spindyn.modeset import ModeSet
 from spindyn.results import CampbellResult, CsvStream, ModalResult, ModeLabel
 from spindyn.solvers.harmonic_modes import full_modes, mass_and_gyroscopic
-from spindyn.solvers.sweep import iter_sweep_modes
+from spindyn.solvers.sweep import iter_sweep_modes, shape_bytes
 from spindyn.system import SpinningSystem
 from spindyn.units import rpm_to_rad_s
 
@@ -226,7 +226,7 @@ def _streamed_batches(
     in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes, taken
     from the streamed sweep (``iter_sweep_modes``) as they are certified: only the batch in
     hand and what the solver runs ahead are alive."""
-    per_speed = 16 * max(system.n_dofs, 1) * max(n_modes, 1)
+    per_speed = shape_bytes(system, n_modes)
     size = max(1, min(POSTPROCESS_BATCH_MAX_SPEEDS, POSTPROCESS_BATCH_BYTES // per_speed))
     finish = functools.partial(_resolved_and_named, system, reported)
     stream = _resolved_stream(

@@ -147,7 +147,7 @@ def iter_sweep_modes(
             system, speeds, int(n_modes), solver, n_workers, progress, finish, harmonic_shapes
         )
         return
-    per_speed = _shape_bytes(system, n_modes)
+    per_speed = shape_bytes(system, n_modes)
     size = max(FMAX_WINDOW_MIN_SPEEDS, STREAM_WINDOW_BYTES // per_speed)
     for start in range(0, len(speeds), size):
         window = speeds[start : start + size]
@@ -159,7 +159,7 @@ def iter_sweep_modes(
             yield modes if finish is None else finish(modes)
 
 
-def _shape_bytes(system: SpinningSystem, n_modes: int) -> int:
+def shape_bytes(system: SpinningSystem, n_modes: int) -> int:
     """Bytes of one speed's complex mode shapes."""
     return 16 * max(system.n_dofs, 1) * max(int(n_modes), 1)
 
@@ -221,7 +221,7 @@ def _stream_chain(
                 return finish(found), verdict
         return found, verdict
 
-    per_speed = _shape_bytes(system, n_modes)
+    per_speed = shape_bytes(system, n_modes)
     solved = _solved_in_order(path, system, one, speeds, n_workers, per_speed, request)
     for i, (modes, verdict) in enumerate(solved):
         if modes is not None and not isinstance(verdict, str) and verdict.ok:
@@ -437,7 +437,7 @@ def _run(
     def one(w: float) -> tuple[ModeSet | None, Verdict | str]:
         return _checked(path, state, system, request, w)
 
-    per_speed = _shape_bytes(system, request.n_modes)
+    per_speed = shape_bytes(system, request.n_modes)
     solved = _solved_in_order(path, system, one, [speeds[i] for i in pending], n_workers, per_speed)
     for i, result in zip(pending, solved, strict=True):
         done(i, *result)
