@@ -96,6 +96,22 @@ class ModeSet:
     energy_signs: NDArray[np.int8] | None = field(default=None, repr=False)
     coordinates: HarmonicRows | None = field(default=None, repr=False)
 
+    def __getstate__(self) -> dict[str, object]:
+        """Pickled with each (n, k) array as column bands (``ColumnBands``): a mode kept in
+        harmonic coordinates is zero outside its block, ~90 % of the array, which then does
+        not go through a worker's pipe."""
+        state = dict(self.__dict__)
+        for name in BANDED_FIELDS:
+            state[name] = ColumnBands.of(state[name])
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        for name in BANDED_FIELDS:
+            value = state[name]
+            if isinstance(value, ColumnBands):
+                state[name] = value.array()
+        self.__dict__.update(state)
+
     @property
     def n_modes(self) -> int:
         return len(self.eigenvalues)
@@ -143,3 +159,57 @@ class ModeSet:
             velocity_shapes=None if self.velocity_shapes is None else self.velocity_shapes[:, keep],
             energy_signs=None if self.energy_signs is None else self.energy_signs[keep],
         )
+
+
+BANDED_FIELDS = ("shapes", "left_shapes", "mass_shapes", "velocity_shapes")
+"""The (n, k) arrays of a ModeSet, pickled as ``ColumnBands`` where that is smaller."""
+
+
+@dataclass(frozen=True)
+class ColumnBands:
+    """An (n, k) array as the band of rows from each column's first to its last non-zero
+    entry: ``values`` holds the bands one after another, column j from ``start[j]`` to
+    ``stop[j]``. ``array()`` restores the array bit for bit (-0.0 counts as non-zero), in
+    its dtype and memory order."""
+
+    shape: tuple[int, int]
+    dtype: np.dtype  # type: ignore[type-arg]
+    fortran: bool
+    start: NDArray[np.int64]
+    stop: NDArray[np.int64]
+    values: NDArray[np.generic]
+
+    @staticmethod
+    def of(a: object) -> object:
+        """``a`` as bands if it is an (n, k) array whose bands hold less than half of it,
+        else ``a`` itself."""
+        if not isinstance(a, np.ndarray) or a.ndim != 2 or a.size == 0:
+            return a
+        nonzero = _bits_set(a)
+        n = a.shape[0]
+        start = np.where(nonzero.any(axis=0), np.argmax(nonzero, axis=0), 0)
+        stop = np.where(nonzero.any(axis=0), n - np.argmax(nonzero[::-1], axis=0), 0)
+        if 2 * int((stop - start).sum()) >= a.size:
+            return a
+        values = np.concatenate(
+            [a[b:e, j] for j, (b, e) in enumerate(zip(start, stop, strict=True))]
+        )
+        fortran = bool(a.flags.f_contiguous and not a.flags.c_contiguous)
+        return ColumnBands((n, a.shape[1]), a.dtype, fortran, start, stop, values)
+
+    def array(self) -> NDArray[np.generic]:
+        out = np.zeros(self.shape, dtype=self.dtype, order="F" if self.fortran else "C")
+        at = 0
+        for j, (b, e) in enumerate(zip(self.start.tolist(), self.stop.tolist(), strict=True)):
+            out[b:e, j] = self.values[at : at + e - b]
+            at += e - b
+        return out
+
+
+def _bits_set(a: NDArray[np.generic]) -> NDArray[np.bool_]:
+    """Entries of ``a`` with any bit set (not +0)."""
+    if np.iscomplexobj(a):
+        return _bits_set(a.real) | _bits_set(a.imag)
+    if np.issubdtype(a.dtype, np.floating):
+        return (a != 0) | np.signbit(a)
+    return a != 0

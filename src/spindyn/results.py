@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -190,6 +190,17 @@ class CampbellResult:
         ):
             out[s, tracks] = result.damping_ratio
         return out
+
+    def lines_only(self) -> CampbellResult:
+        """This result without its per-speed modes: the lines' frequencies and damping
+        ratios alone (what a picture needs, a few kB instead of the modes' shapes)."""
+        return replace(
+            self,
+            modal_results=(),
+            mode_tracks=(),
+            lines_hz=self.frequency_hz,
+            lines_damping_ratio=self.damping_ratio,
+        )
 
     @property
     def log_decrement(self) -> NDArray[np.float64]:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-from collections.abc import Callable
 from typing import Any
 
 from spindyn.cli.common import (
@@ -21,6 +20,7 @@ from spindyn.cli.common import (
     show_progress,
     sweep_speeds,
 )
+from spindyn.cli.drawing import PictureHelper, picture_helper
 from spindyn.cli.outputs import open_outputs
 
 
@@ -47,33 +47,19 @@ def register(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
-def import_plotting_on_first_call(
-    update: Callable[[int, int], None] | None,
-) -> Callable[[int, int], None]:
-    """``update`` (a progress callback, or None) that also imports matplotlib on its first call.
-
-    The sweep calls it in this process as the first speeds are certified, when any worker
-    processes are already forked and busy with the rest: the import (~0.25 s) then runs beside
-    them instead of after the sweep, before the picture. Synchronous, in the calling thread, so
-    no fork ever sees a half-done import.
-    """
-    state = {"imported": False}
-
-    def progress(done: int, total: int) -> None:
-        if not state["imported"]:
-            state["imported"] = True
-            import matplotlib.backends.backend_agg  # noqa: F401
-            import matplotlib.figure  # noqa: F401
-        if update is not None:
-            update(done, total)
-
-    return progress
+PLOTTING_MODULES = ("spindyn.plotting.campbell", "spindyn.plotting.stability")
+"""What the picture of ``campbell`` is drawn with."""
 
 
 def run(args: argparse.Namespace) -> int:
+    # matplotlib is imported by the picture helper while this process solves
+    with picture_helper(PLOTTING_MODULES) as pictures:
+        return _run(args, pictures)
+
+
+def _run(args: argparse.Namespace, pictures: PictureHelper) -> int:
     from spindyn.analysis import TRACKING_MARGIN_MODES, campbell
     from spindyn.measurements import read_measured_csv
-    from spindyn.plotting import plot_campbell
     from spindyn.results import CsvStream
 
     fmax = fmax_hz(args)
@@ -88,7 +74,6 @@ def run(args: argparse.Namespace) -> int:
         keep = args.color_by == "log-dec" or args.critical
         check_resources(args, system, len(speeds), n_solved, keep_shapes=keep)
         update, close = progress_bar(show_progress(args))
-        update = import_plotting_on_first_call(update)
         # rows streamed while solving to an unnamed file (nothing in --out until the end);
         # the result keeps only the lines
         stream = CsvStream(outputs.out / "campbell.csv")
@@ -118,16 +103,17 @@ def run(args: argparse.Namespace) -> int:
             from spindyn.critical import critical_rows_of
 
             critical = critical_rows_of(system, result, args.modes, args.solver, fmax)
-        color_by = "log-dec" if args.color_by == "log-dec" else None
-        ax = plot_campbell(
-            result,
+        pictures.draw(
+            outputs.temp_for("campbell.png"),
+            "spindyn.plotting.campbell:plot_campbell",
+            result=result.lines_only(),
             measured=measured,
-            color_by=color_by,
+            color_by="log-dec" if args.color_by == "log-dec" else None,
             onsets=onsets,
             critical_speeds=critical,
             max_frequency_hz=plot_top_hz(result, fmax),
         )
-        outputs.save_figure(ax.figure, "campbell.png")
+        pictures.wait()
         files = outputs.commit()
     if args.json:
         tracks = [

@@ -12,12 +12,32 @@ Functions take ``ax=None`` / ``fig=None`` and return the Axes / Figure; nothing 
 inside the functions), and figures made here use an Agg canvas, so they never open a window.
 """
 
-from spindyn.plotting.campbell import SPEED_LINE_ORDERS, plot_campbell
-from spindyn.plotting.comparison import plot_comparison
-from spindyn.plotting.figure import new_figure, texts_outside_figure
-from spindyn.plotting.frf import plot_frf
-from spindyn.plotting.geometry import mode_shape_geometry
-from spindyn.plotting.mode_shape import plot_mode_shape
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+_HOMES = {
+    "SPEED_LINE_ORDERS": "campbell",
+    "plot_campbell": "campbell",
+    "plot_comparison": "comparison",
+    "new_figure": "figure",
+    "texts_outside_figure": "figure",
+    "plot_frf": "frf",
+    "mode_shape_geometry": "geometry",
+    "plot_mode_shape": "mode_shape",
+}
+"""The module of each public name, imported on first use (``spindyn.plotting.comparison``
+brings in the model layer, which a process that only draws a Campbell diagram never needs)."""
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOMES:
+        raise AttributeError(f"module 'spindyn.plotting' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"spindyn.plotting.{_HOMES[name]}"), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "SPEED_LINE_ORDERS",

@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import math
 import multiprocessing
+import pickle
 from collections import deque
 from collections.abc import Callable, Generator, Iterator, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -41,10 +42,10 @@ PROCESS_MIN_SPEEDS_PER_WORKER = 8
 """Below this many speeds per worker a process pool costs more than it saves."""
 
 PROCESS_CHUNKS_PER_WORKER = 2
-"""Contiguous chunks of speeds per worker (fewer round trips; progress still moves). Two,
-not more: the pool's call queue holds one chunk beyond the running ones and is refilled by a
-thread of the caller, which the caller's own work (tracking, an import) can hold up; with
-large chunks the workers do not wait for it (0.1 s of the example's 101-speed sweep)."""
+"""A chunk of a process sweep is the speeds left / (this x the workers) (``_guided_chunks``)."""
+
+PROCESS_MIN_CHUNK = 2
+"""Fewest speeds of a chunk of a process sweep (but the last)."""
 
 _WORKER_SOLVE: Callable[[float], Any] | None = None
 """The per-speed solve a forked worker inherits (set in the parent just before forking)."""
@@ -85,8 +86,10 @@ def sweep_modes(
 
 STREAM_WINDOW_BYTES = 64 * 2**20
 """Mode shapes (bytes) a streamed sweep solves ahead of the speed it hands over: the speeds
-are submitted in chunks of at most a quarter of it per worker, two chunks per worker in
-flight; a model whose one speed exceeds that share has n_workers + 1 speeds in flight."""
+are submitted in chunks of at most a half of it per worker, as many chunks in flight as it
+holds and at least one more than there are workers (a model whose one speed exceeds the
+window has n_workers + 1 speeds in flight). A process sweep measures a speed by what its
+first speed, solved before the fork, sends through the pipe."""
 
 FMAX_WINDOW_MIN_SPEEDS = 64
 """Fewest speeds per window of a ``max_frequency_hz`` sweep (each window re-does the
@@ -288,9 +291,18 @@ def _solved_in_order(
             for w in speeds:
                 yield one(w)
         return
-    by_count = math.ceil(len(speeds) / (PROCESS_CHUNKS_PER_WORKER * n_workers)) if processes else 1
-    chunk = max(1, min(by_count, STREAM_WINDOW_BYTES // (4 * n_workers * per_speed)))
-    chunks = [speeds[a : a + chunk] for a in range(0, len(speeds), chunk)]
+    first: list[tuple[ModeSet | None, Verdict | str]] = []
+    if processes:
+        # the first speed is solved here, before the fork: the caches it fills (whirl
+        # halves, harmonic pencils, naming operators) are inherited by every worker instead
+        # of being made again in each, and its size (what a speed sends through the pipe)
+        # sets the chunks
+        first.append(one(speeds[0]))
+        per_speed = max(1, len(pickle.dumps(first[0], protocol=pickle.HIGHEST_PROTOCOL)))
+        speeds = speeds[1:]
+    cap = max(1, STREAM_WINDOW_BYTES // (2 * n_workers * per_speed))
+    chunks = _guided_chunks(speeds, n_workers, cap) if processes else [[w] for w in speeds]
+    chunk = max((len(c) for c in chunks), default=1)
     with contextlib.ExitStack() as stack:
         stack.enter_context(blas_threads(1))
         submit: Callable[[list[float]], Future[list[tuple[ModeSet | None, Verdict | str]]]]
@@ -303,14 +315,14 @@ def _solved_in_order(
         else:
             threads_pool = stack.enter_context(ThreadPoolExecutor(n_workers))
             submit = lambda c: threads_pool.submit(lambda: [one(w) for w in c])  # noqa: E731
-        # two chunks a worker, unless one chunk (one speed) is already above its share of
-        # the window: then one a worker and one more, so that none waits for the caller
-        share = STREAM_WINDOW_BYTES // (2 * n_workers)
-        ahead = 2 * n_workers if chunk * per_speed <= share else n_workers + 1
+        # as many chunks in flight as the window holds, and at least one more than there are
+        # workers, so that none waits for the caller to hand it the next
+        ahead = max(n_workers + 1, STREAM_WINDOW_BYTES // (chunk * per_speed))
         pending = deque(submit(c) for c in chunks[:ahead])
         # a caller that stops early (an error, Ctrl-C) waits for no speed not yet started
         stack.callback(lambda: [future.cancel() for future in pending])
         queued = iter(chunks[ahead:])
+        yield from first
         while pending:
             results = pending.popleft().result()
             following = next(queued, None)
@@ -318,6 +330,21 @@ def _solved_in_order(
                 pending.append(submit(following))
             yield from results
             del results
+
+
+def _guided_chunks(speeds: list[float], n_workers: int, cap: int) -> list[list[float]]:
+    """Contiguous chunks of ``speeds``, each 1 / (``PROCESS_CHUNKS_PER_WORKER`` n_workers) of
+    the speeds left, at most ``cap`` and at least ``PROCESS_MIN_CHUNK`` (guided
+    self-scheduling): few round trips at the start, and a last chunk small enough that the
+    caller's post-processing of it, after every worker is done, is short."""
+    out, at = [], 0
+    while at < len(speeds):
+        left = len(speeds) - at
+        size = min(cap, math.ceil(left / (PROCESS_CHUNKS_PER_WORKER * n_workers)))
+        size = max(size, min(PROCESS_MIN_CHUNK, left))
+        out.append(speeds[at : at + size])
+        at += size
+    return out
 
 
 def _forget_worker_solve() -> None:
