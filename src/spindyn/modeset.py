@@ -191,19 +191,20 @@ class ColumnBands:
         stop = np.where(nonzero.any(axis=0), n - np.argmax(nonzero[::-1], axis=0), 0)
         if 2 * int((stop - start).sum()) >= a.size:
             return a
-        values = np.concatenate(
-            [a[b:e, j] for j, (b, e) in enumerate(zip(start, stop, strict=True))]
-        )
         fortran = bool(a.flags.f_contiguous and not a.flags.c_contiguous)
-        return ColumnBands((n, a.shape[1]), a.dtype, fortran, start, stop, values)
+        inside = _band_mask(n, start, stop)
+        return ColumnBands((n, a.shape[1]), a.dtype, fortran, start, stop, a.T[inside])
 
     def array(self) -> NDArray[np.generic]:
         out = np.zeros(self.shape, dtype=self.dtype, order="F" if self.fortran else "C")
-        at = 0
-        for j, (b, e) in enumerate(zip(self.start.tolist(), self.stop.tolist(), strict=True)):
-            out[b:e, j] = self.values[at : at + e - b]
-            at += e - b
+        out.T[_band_mask(self.shape[0], self.start, self.stop)] = self.values
         return out
+
+
+def _band_mask(n: int, start: NDArray[np.int64], stop: NDArray[np.int64]) -> NDArray[np.bool_]:
+    """(k, n): True on the rows of each column's band (the transposed array's order)."""
+    rows = np.arange(n)
+    return (rows >= start[:, None]) & (rows < stop[:, None])
 
 
 def _bits_set(a: NDArray[np.generic]) -> NDArray[np.bool_]:

@@ -22,6 +22,7 @@ from collections.abc import Iterator, Sequence
 from types import FrameType
 
 from spindyn import atomic
+from spindyn.cli import blas_env  # noqa: F401  (before NumPy loads: see the module)
 from spindyn.cli.common import Parser
 from spindyn.errors import ModelError, SolverError
 

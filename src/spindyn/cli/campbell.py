@@ -48,7 +48,7 @@ def register(sub: Any) -> None:
 
 
 PLOTTING_MODULES = ("spindyn.plotting.campbell", "spindyn.plotting.stability")
-"""What the picture of ``campbell`` is drawn with."""
+"""What the picture of ``campbell`` is drawn with (imported by the picture helper)."""
 
 
 def run(args: argparse.Namespace) -> int:

@@ -1,9 +1,9 @@
 """Pictures drawn by a helper process that imports matplotlib while the command solves.
 
-A command that ends in a picture spends ~0.3 s importing matplotlib and its plotting
-modules, and the first picture of a process loads its fonts. ``picture_helper()`` forks, at
-the command's start, one process that does both on the core the command's serial start-up
-(imports, model build, decomposition) leaves idle, and then waits:
+A command that ends in a picture spends ~0.4 s importing matplotlib and its plotting
+modules. ``picture_helper(modules)`` forks, at the command's start, one process that imports
+them on the core the command's serial start-up (imports, model build, decomposition) leaves
+idle, and then waits:
 
 - ``helper.draw(path, "module:function", **kwargs)`` sends it one picture: it calls the
   plotting function (which returns an Axes or a Figure) with ``kwargs`` and writes the figure
@@ -36,6 +36,11 @@ from spindyn.processes import INTERRUPTS, TERMINATE_WAIT_S, init_worker
 PICTURE_DPI = 120
 """Resolution of the command line's PNGs [dots per inch]."""
 
+HELPER_NICENESS = 19
+"""Niceness of the helper (the lowest priority): its imports and warm-up run on the core the
+command's serial start-up leaves idle and yield to the solver's workers; when it draws, the
+command only waits for it."""
+
 POLL_S = 0.5
 """How often a wait for the helper checks that it is still alive [s]."""
 
@@ -53,29 +58,22 @@ def draw_picture(path: Path, function: str, kwargs: dict[str, Any], dpi: int = P
     write_png(path, fig.canvas.buffer_rgba(), dpi)
 
 
-def _warm_up(modules: tuple[str, ...]) -> None:
-    """Import ``modules`` (the plotting functions' own) and draw one small figure with text,
-    so that the fonts and the text layout caches are loaded before the first real picture."""
-    import io
-
-    from spindyn.plotting.figure import new_figure
-
-    for module in modules:
+def _import(modules: tuple[str, ...]) -> None:
+    """Import matplotlib's figure and Agg canvas, and ``modules`` (the plotting functions'
+    own). (Drawing a rehearsal picture as well was measured not to make the first real
+    picture any faster: 0.12 s either way for the example's Campbell diagram.)"""
+    for module in ("matplotlib.figure", "matplotlib.backends.backend_agg", *modules):
         importlib.import_module(module)
-
-    fig = new_figure(2.0, 1.5)
-    ax = fig.add_subplot()
-    ax.plot([0.0, 1.0], [0.0, 1.0], label="0123456789 (Hz)")
-    ax.legend(fontsize=7.5)
-    ax.set_title("Campbell diagram")
-    fig.savefig(io.BytesIO(), format="raw", dpi=30)
 
 
 def _serve(connection: Connection, parent_pid: int, modules: tuple[str, ...]) -> None:
-    """The helper's life: warm up, then draw each picture received until the pipe closes."""
+    """The helper's life: import, then draw each picture received until the pipe closes."""
     init_worker(parent_pid)
+    with contextlib.suppress(OSError):
+        # the imports use what the command leaves idle, not the cores its solver needs
+        os.nice(HELPER_NICENESS)
     with contextlib.suppress(Exception):
-        _warm_up(modules)
+        _import(modules)
     while True:
         try:
             job = connection.recv()
@@ -197,8 +195,8 @@ class _Died:
 @contextlib.contextmanager
 def picture_helper(modules: tuple[str, ...] = ()) -> Iterator[PictureHelper]:
     """``with picture_helper(modules) as pictures:`` a started ``PictureHelper`` that imports
-    ``modules`` (those of the plotting functions it will be sent) while it waits; stopped on
-    every exit of the block (pictures not waited for are abandoned with it)."""
+    matplotlib and ``modules`` (those of the plotting functions it will be sent) while it
+    waits; stopped on every exit of the block (pictures not waited for are abandoned)."""
     helper = PictureHelper(modules)
     helper.start()
     try:

@@ -75,14 +75,17 @@ class DiskExpansion:
 class HarmonicNaming:
     """The operators of mode identification in the coordinates of one set of blocks.
 
-    forms : (N_FORMS * m, m) the F_f stacked: kinetic per category, strain per category,
-        kinetic per kind group.
+    forms : (r, m) the rows of the F_f that are not zero, stacked form by form (kinetic per
+        category, strain per category, kinetic per kind group); ``form_rows`` (r,) the y
+        index of each and ``form_starts`` (N_FORMS + 1,) where each form's rows begin.
     disks : every disk's ring expansion.
     whirl_x, whirl_y : (pairs, m) the rows of T Q of the whirl pairs; whirl_weight their
         weights (``StackedParts``).
     """
 
     forms: sp.csr_matrix
+    form_rows: NDArray[np.int64]
+    form_starts: NDArray[np.int64]
     disks: tuple[DiskExpansion, ...]
     whirl_x: sp.csr_matrix
     whirl_y: sp.csr_matrix
@@ -91,11 +94,16 @@ class HarmonicNaming:
     def quadratic_forms(
         self, y: NDArray[np.complex128]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """(kinetic, strain, kinds) forms, each (groups, k), as ``StackedParts.quadratic_forms``."""
-        m, k = y.shape
+        """(kinetic, strain, kinds) forms, each (groups, k), as ``StackedParts.quadratic_forms``:
+        Re(y^H F_f y) = sum over the rows i of F_f of (re, im of y_i) . (F_f re, im of y)_i."""
+        k = y.shape[1]
         yf = np.ascontiguousarray(y, dtype=complex).view(np.float64)  # (m, 2k): re, im, ...
-        applied = np.asarray(self.forms @ yf).reshape(N_FORMS, m, 2 * k)
-        summed = np.einsum("ij,fij->fj", yf, applied).reshape(N_FORMS, k, 2).sum(axis=2)
+        products = yf[self.form_rows] * np.asarray(self.forms @ yf)
+        summed = np.zeros((N_FORMS, 2 * k))
+        present = np.flatnonzero(np.diff(self.form_starts))
+        if len(present):
+            summed[present] = np.add.reduceat(products, self.form_starts[present], axis=0)
+        summed = summed.reshape(N_FORMS, k, 2).sum(axis=2)
         c = len(CATEGORIES)
         return summed[:c], summed[c : 2 * c], summed[2 * c :]
 
@@ -176,8 +184,12 @@ def _harmonic_naming(
         [sp.block_diag([f[i] for _, f in blocks], format="csr") for i in range(N_FORMS)],
         format="csr",
     )
+    nonzero = np.flatnonzero(np.diff(forms.indptr))
+    m = mapped.shape[1]
     return HarmonicNaming(
-        forms=forms,
+        forms=forms[nonzero],
+        form_rows=nonzero % m,
+        form_starts=np.searchsorted(nonzero // m, np.arange(N_FORMS + 1)),
         disks=tuple(_disk_expansion(disk, dec, mapped[sl], rows.rows) for disk, sl in parts.disks),
         whirl_x=mapped[parts.whirl_x],
         whirl_y=mapped[parts.whirl_y],

@@ -138,7 +138,7 @@ class ModeTracker:
             ids = np.full(modes.n_modes, -1, dtype=np.int64)
             prev = self._previous
             if prev is not None and prev.x.shape[1] and modes.n_modes:
-                prev_x, prev_mx, prev_ids, prev_kappa = prev.x, prev.mx, prev.ids, prev.kappa
+                prev_mx, prev_ids, prev_kappa = prev.mx, prev.ids, prev.kappa
                 x_c, prev_mx_c = self._comparable(x, modes.coordinates, prev_mx, prev.rows)
                 cross = herm_product(x_c, prev_mx_c)  # X^H M P: alignment and MAC, one zgemm
                 differ = prev_kappa[:, None] != kappa[None, :]
@@ -158,7 +158,7 @@ class ModeTracker:
                 if aligned is not None:
                     x, mx = aligned
                     modes = replace(modes, shapes=x, mass_shapes=mx, velocity_shapes=None)
-                masses = np.outer(_modal_masses(prev_x, prev_mx), _modal_masses(x, mx))
+                masses = np.outer(prev.masses, _modal_masses(x, mx))
                 mac = np.abs(cross.T) ** 2 / masses
                 if mirrored is not None:
                     mac = np.where(differ, np.abs(mirrored.T) ** 2 / masses, mac)
@@ -168,7 +168,7 @@ class ModeTracker:
             new = np.flatnonzero(ids < 0)
             ids[new] = self.next_track + np.arange(len(new))
             self.next_track += len(new)
-            self._previous = _Previous(x, mx, ids, kappa, modes.coordinates)
+            self._previous = _Previous(x, mx, ids, kappa, modes.coordinates, _modal_masses(x, mx))
             out.append((ids, modes))
         return out
 
@@ -197,14 +197,15 @@ class ModeTracker:
 
 @dataclass(frozen=True)
 class _Previous:
-    """What the tracker keeps of the previous speed: shapes, M X, track ids, energy signs and
-    the harmonic rows of the shapes (None in q)."""
+    """What the tracker keeps of the previous speed: shapes, M X, track ids, energy signs,
+    the harmonic rows of the shapes (None in q) and the modal masses Re(x^H M x)."""
 
     x: NDArray[np.complex128]
     mx: NDArray[np.complex128]
     ids: NDArray[np.int64]
     kappa: NDArray[np.int8]
     rows: HarmonicRows | None
+    masses: NDArray[np.float64]
 
 
 def _common_rows(
