@@ -25,7 +25,7 @@ from spindyn.modes.signature import energy_signs
 from spindyn.modes.tracking import ModeTracker
 from spindyn.modeset import ModeSet
 from spindyn.results import CampbellResult, CsvStream, ModalResult, ModeLabel
-from spindyn.solvers.harmonic_modes import full_modes, mass_and_gyroscopic
+from spindyn.solvers.harmonic_modes import block_of_rows, full_modes, mass_and_gyroscopic
 from spindyn.solvers.sweep import iter_sweep_modes, shape_bytes
 from spindyn.system import SpinningSystem
 from spindyn.units import rpm_to_rad_s
@@ -223,7 +223,8 @@ def _streamed_batches(
     reported: Callable[[ModeSet], NDArray[np.int64]],
 ) -> Iterator[list[_Named]]:
     """Every speed's ``_Named`` modes in order (resolved and named by the solver's workers),
-    in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes, taken
+    in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes (one
+    speed where its modes are in harmonic coordinates), taken
     from the streamed sweep (``iter_sweep_modes``) as they are certified: only the batch in
     hand and what the solver runs ahead are alive."""
     per_speed = shape_bytes(system, n_modes)
@@ -236,7 +237,9 @@ def _streamed_batches(
         batch: list[_Named] = []
         for named in stream:
             batch.append(named)
-            if len(batch) == size:
+            # modes in harmonic coordinates are tracked one set at a time anyway: a batch of
+            # them would only hold the speeds back (after the last one, the whole batch)
+            if len(batch) == size or named.modes.coordinates is not None:
                 yield batch
                 batch = []
         if batch:
@@ -247,7 +250,11 @@ def _resolved(system: SpinningSystem, modes: ModeSet) -> ModeSet:
     """One fresh ModeSet with its degenerate clusters resolved in place (eq. N.3), without
     D x, which nothing after it needs (its energy signs are kept)."""
     resolved = resolve_degenerate_mode_sets(
-        system, [modes], overwrite=True, operators=mass_and_gyroscopic
+        system,
+        [modes],
+        overwrite=True,
+        operators=mass_and_gyroscopic,
+        block_of_rows=block_of_rows,
     )[0]
     if resolved.energy_signs is None:
         return resolved

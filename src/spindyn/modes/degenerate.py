@@ -77,6 +77,7 @@ def resolve_degenerate_mode_sets(
     relative_gap: float = DEGENERATE_RELATIVE_GAP,
     overwrite: bool = False,
     operators: Operators | None = None,
+    block_of_rows: BlockOfRows | None = None,
 ) -> list[ModeSet]:
     """``resolve_degenerate_modes`` for many ModeSets (speeds) (eq. N.3).
 
@@ -90,6 +91,9 @@ def resolve_degenerate_mode_sets(
     ``energy_signs`` are rotated with them. ``operators``: M and G1 in the coordinates of
     the sets' shapes where they are not the system's (modes in harmonic coordinates,
     ``harmonic_modes.mass_and_gyroscopic``), for the products the sets do not carry.
+    ``block_of_rows``: where the shapes' coordinates are those of a block-diagonal pencil
+    (``harmonic_modes.block_of_rows``), the clusters of modes of distinct blocks are left as
+    they are (``_coupled_clusters``).
     """
     sets = list(mode_sets)
     if system.gyroscopic_per_rad_s.nnz == 0:
@@ -101,9 +105,40 @@ def resolve_degenerate_mode_sets(
         clusters = [
             elastic[c] for c in frequency_clusters(modes.frequencies_hz[elastic], relative_gap, lam)
         ]
+        if clusters and block_of_rows is not None:
+            clusters = _coupled_clusters(modes, clusters, block_of_rows(system, modes))
         if clusters:
             modes = _resolved_set(system, modes, clusters, overwrite, operators)
         out.append(modes)
+    return out
+
+
+BlockOfRows = Callable[[SpinningSystem, ModeSet], "NDArray[np.int64] | None"]
+"""(system, modes) -> the block of a block-diagonal pencil each row of the modes' shapes
+belongs to (modes in harmonic coordinates), or None."""
+
+
+def _coupled_clusters(
+    modes: ModeSet, clusters: list[NDArray[np.int64]], row_blocks: NDArray[np.int64] | None
+) -> list[NDArray[np.int64]]:
+    """The clusters not already in the spin's eigenbasis: a cluster whose modes lie each in
+    one block of a block-diagonal pencil, no two in the same block, has diagonal X^H M X and
+    X^H G1 X (the identical disks' copies of one mode at k >= 2), so any rotation of it
+    (eq. N.3) only re-normalises what ``finalize_modes`` normalised already."""
+    if row_blocks is None:
+        return clusters
+    columns = np.concatenate(clusters)
+    nonzero = np.abs(modes.shapes[:, columns]) > 0
+    n = nonzero.shape[0]
+    first = row_blocks[np.argmax(nonzero, axis=0)]
+    last = row_blocks[n - 1 - np.argmax(nonzero[::-1], axis=0)]
+    alone = (first == last) & nonzero.any(axis=0)
+    out, start = [], 0
+    for members in clusters:
+        mine = slice(start, start + len(members))
+        start += len(members)
+        if not (np.all(alone[mine]) and len(np.unique(first[mine])) == len(members)):
+            out.append(members)
     return out
 
 

@@ -31,7 +31,7 @@ from spindyn.modes.stacked import KIND_GROUPS, StackedParts, stacked_parts, whir
 from spindyn.modeset import HarmonicRows, ModeSet
 from spindyn.results import ModeLabel
 from spindyn.solvers.harmonic import HarmonicDecomposition
-from spindyn.solvers.harmonic_modes import decomposition_of
+from spindyn.solvers.harmonic_modes import block_of_rows, decomposition_of
 from spindyn.substructures.base import CATEGORIES
 from spindyn.substructures.disk import DiskSubstructure
 from spindyn.system import SpinningSystem
@@ -125,6 +125,16 @@ def describe_in_harmonic_coordinates(
     coordinates (then name the expanded shapes).
     """
     assert modes.coordinates is not None
+    source = twin_copy_sources(system, modes)
+    distinct = np.flatnonzero(source == np.arange(modes.n_modes))
+    if len(distinct) < modes.n_modes:
+        # a copy of a mode in a twin block has its energies and its name (eq. S.35)
+        energy, labels = describe_in_harmonic_coordinates(system, modes.subset(distinct))
+        at = np.searchsorted(distinct, source)
+        copied = ModeEnergy(
+            energy.by_category[at], energy.strain_by_category[at], energy.kind_kinetic[at]
+        )
+        return copied, [labels[i] for i in at.tolist()]
     parts = stacked_parts(system)
     ops = harmonic_naming(system, parts, modes.coordinates)
     y = np.ascontiguousarray(modes.shapes, dtype=complex)
@@ -150,6 +160,30 @@ def describe_in_harmonic_coordinates(
                 descriptors.set(chosen[mine], desc)
     forward, backward = ops.whirl_amplitudes(y)
     return energy, labels_of(modes, energy, is_disk_mode, descriptors, forward, backward)
+
+
+def twin_copy_sources(system: SpinningSystem, modes: ModeSet) -> NDArray[np.int64]:
+    """For each mode (kept in harmonic coordinates), the first mode it is an exact copy of:
+    one lying in a block whose twin (an identical decoupled block, eq. S.35) holds the
+    same values; itself where there is none."""
+    assert modes.coordinates is not None
+    dec = decomposition_of(system)
+    blocks = modes.coordinates.blocks
+    row_blocks = block_of_rows(system, modes)
+    assert row_blocks is not None
+    starts = np.searchsorted(row_blocks, np.arange(len(blocks) + 1))
+    nonzero = np.abs(modes.shapes) > 0
+    n = len(row_blocks)
+    first = row_blocks[np.argmax(nonzero, axis=0)]
+    last = row_blocks[n - 1 - np.argmax(nonzero[::-1], axis=0)]
+    alone = (first == last) & nonzero.any(axis=0)
+    source = np.arange(modes.n_modes)
+    seen: dict[tuple[int, bytes], int] = {}
+    for j in np.flatnonzero(alone).tolist():
+        b = int(first[j])
+        key = (dec.blocks[blocks[b]].twin, modes.shapes[starts[b] : starts[b + 1], j].tobytes())
+        source[j] = seen.setdefault(key, j)
+    return source
 
 
 def harmonic_naming(

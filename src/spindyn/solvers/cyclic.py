@@ -47,6 +47,7 @@ from spindyn.solvers.lateral_basis import (
 )
 from spindyn.solvers.protocol import NotApplicable, Parallelism, Request
 from spindyn.solvers.sparse import ScaledSystem, krylov_modes, projected_modes
+from spindyn.solvers.twin_copies import with_twin_copies
 from spindyn.system import SpinningSystem
 
 __all__ = [
@@ -382,7 +383,8 @@ def _assemble_modes(
     system, dec, spin_speed_rad_s, n_modes, found, rigid, harmonic=False
 ) -> ModeSet:
     """Keep the lowest modes over all blocks, finalize them on the pencil of their blocks
-    (eq. S.34), map them back q = Q y (eq. S.16) unless ``harmonic`` (then they stay in y)."""
+    (eq. S.34; each twin block's copies once, eq. S.35), map them back q = Q y (eq. S.16)
+    unless ``harmonic`` (then they stay in y)."""
     n_rigid = sum(phi.shape[1] for _, phi in rigid)
     lam_all = np.concatenate([lam for lam, _, _ in found]) if found else np.zeros(0, complex)
     owner = np.concatenate([np.full(len(lam), i) for i, (lam, _, _) in enumerate(found)])
@@ -391,11 +393,13 @@ def _assemble_modes(
     owners = np.unique(owner[chosen])
     blocks = tuple(sorted({found[i][1] for i in owners.tolist()} | {b for b, _ in rigid}))
     pencil, first, basis = harmonic_pencil(system, dec, blocks)
-    shapes = np.zeros((pencil.n_dofs, len(chosen)), dtype=complex)
-    for i in owners:
-        sel = np.flatnonzero(owner[chosen] == i)
+    copies = _twin_copies(found, owner, column, chosen, first) if pencil.is_conservative else None
+    solved = chosen if copies is None else chosen[copies[0] == np.arange(len(chosen))]
+    shapes = np.zeros((pencil.n_dofs, len(solved)), dtype=complex)
+    for i in np.unique(owner[solved]):
+        sel = np.flatnonzero(owner[solved] == i)
         _, b, local = found[i]
-        shapes[first[b] : first[b] + local.shape[0], sel] = local[:, column[chosen[sel]]]
+        shapes[first[b] : first[b] + local.shape[0], sel] = local[:, column[solved[sel]]]
     rigid_shapes = np.zeros((pencil.n_dofs, n_rigid))
     col = 0
     for b, phi in rigid:
@@ -404,14 +408,41 @@ def _assemble_modes(
     modes = finalize_modes(
         pencil,
         spin_speed_rad_s,
-        lam_all[chosen],
+        lam_all[solved],
         shapes,
-        n_modes,
+        n_modes if copies is None else None,
         solver="cyclic",
         rigid_shapes=rigid_shapes,
     )
+    if copies is not None:
+        modes = with_twin_copies(modes, lam_all[chosen], *copies)
     in_y = replace(modes, coordinates=HarmonicRows(blocks, pencil.coordinates))
     return in_y if harmonic else full_modes(system, in_y)
+
+
+def _twin_copies(found, owner, column, chosen, first):
+    """(representative, row shift, block rows) of ``twin_copies.with_twin_copies`` for the
+    ``chosen`` columns, or None if none is a copy of another: a column is a copy where its
+    block's entry of ``found`` holds the same arrays as an earlier entry (its twin, eq.
+    S.35), whose same column is then chosen too (equal eigenvalues, sorted stably)."""
+    source = np.arange(len(found))
+    seen: dict[int, int] = {}
+    for i, (_, _, local) in enumerate(found):
+        source[i] = seen.setdefault(id(local), i)
+    entries = owner[chosen]
+    if np.all(source[entries] == entries):
+        return None
+    offsets = np.cumsum([0, *(len(lam) for lam, _, _ in found)])
+    position = np.full(offsets[-1], -1, dtype=np.int64)
+    position[chosen] = np.arange(len(chosen))
+    representative = position[offsets[source[entries]] + column[chosen]]
+    if np.any(representative < 0):
+        return None
+    block_of = np.array([first.get(b, -1) for _, b, _ in found], dtype=np.int64)
+    size_of = np.array([local.shape[0] for _, _, local in found], dtype=np.int64)
+    row_shift = block_of[entries] - block_of[source[entries]]
+    block_rows = np.stack([block_of[source[entries]], size_of[source[entries]]], axis=1)
+    return representative, row_shift, block_rows
 
 
 CYCLIC_PARALLEL_MIN_DOFS = 5000

@@ -80,3 +80,13 @@ def mass_and_gyroscopic(
         return system.mass, system.gyroscopic_per_rad_s
     pencil, _ = pencil_of(system, modes.coordinates)
     return pencil.mass, pencil.gyroscopic_per_rad_s
+
+
+def block_of_rows(system: SpinningSystem, modes: ModeSet) -> NDArray[np.int64] | None:
+    """The block of the block-diagonal pencil (eq. S.34) each row of ``modes``' shapes lies
+    in, numbered in ``HarmonicRows.blocks`` order; None for modes in q."""
+    if modes.coordinates is None:
+        return None
+    dec = decomposition_of(system)
+    sizes = [dec.blocks[b].size for b in modes.coordinates.blocks]
+    return np.repeat(np.arange(len(sizes)), sizes)

@@ -1,0 +1,122 @@
+"""Identical disks' harmonic blocks (twins, eq. S.35): their modes are finalized, resolved and
+named once. Each shortcut is checked against the full computation it replaces, and the
+copies against the physics: every copy is an eigenpair of the pencil it lives on."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+from factories import HDD_EXAMPLE
+from spindyn.model import load_model
+from spindyn.modes import degenerate, harmonic_naming
+from spindyn.modes.degenerate import resolve_degenerate_mode_sets
+from spindyn.modes.naming import describe_mode_sets
+from spindyn.pencil import scaled_residuals
+from spindyn.solvers import cyclic
+from spindyn.solvers.checks import RESIDUAL_TOLERANCE
+from spindyn.solvers.harmonic_modes import block_of_rows, mass_and_gyroscopic, pencil_of
+
+SPEEDS_RAD_S = [0.0, 150.0, 800.0]
+
+
+@functools.lru_cache(maxsize=1)
+def _system():
+    return load_model(HDD_EXAMPLE).build_system()
+
+
+def _solved(speed: float, dedupe: bool, monkeypatch: pytest.MonkeyPatch):
+    system = _system()
+    if not dedupe:
+        monkeypatch.setattr(cyclic, "_twin_copies", lambda *a: None)
+    modes = cyclic.solve_cyclic(system, speed, 45, harmonic=True)
+    monkeypatch.undo()
+    return modes
+
+
+@pytest.mark.parametrize("speed", SPEEDS_RAD_S)
+def test_copies_finalized_once_equal_copies_finalized_each(speed, monkeypatch) -> None:
+    once, each = _solved(speed, True, monkeypatch), _solved(speed, False, monkeypatch)
+    assert once.coordinates.blocks == each.coordinates.blocks
+    source = harmonic_naming.twin_copy_sources(_system(), once)
+    assert np.sum(source != np.arange(once.n_modes)) >= 10  # three disks: many copies
+    np.testing.assert_allclose(once.eigenvalues, each.eigenvalues, rtol=1e-13, atol=0)
+    scale = np.abs(each.shapes).max()
+    for name in ("shapes", "mass_shapes", "velocity_shapes"):
+        a, b = getattr(once, name), getattr(each, name)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max() if b.size else 0)
+    assert np.abs(once.shapes).max() == pytest.approx(scale)
+    np.testing.assert_array_equal(once.energy_signs, each.energy_signs)
+    np.testing.assert_array_equal(once.is_rigid_body, each.is_rigid_body)
+    np.testing.assert_allclose(once.error_bounds, each.error_bounds, rtol=1e-6, atol=1e-20)
+    assert np.all(once.residuals <= RESIDUAL_TOLERANCE)
+
+
+@pytest.mark.parametrize("speed", SPEEDS_RAD_S)
+def test_every_copy_is_an_eigenpair_of_its_pencil(speed, monkeypatch) -> None:
+    """The copies' residuals recomputed from scratch on the block-diagonal pencil: they are
+    the residuals the set reports, and certified."""
+    modes = _solved(speed, True, monkeypatch)
+    pencil, _ = pencil_of(_system(), modes.coordinates)
+    mass_x, vel, stiff = pencil.products(speed, modes.shapes)
+    rho = scaled_residuals(
+        pencil.jacobi_weights, modes.eigenvalues, modes.shapes, mass_x, vel, stiff
+    )
+    elastic = ~modes.is_rigid_body
+    assert np.all(rho[elastic] <= RESIDUAL_TOLERANCE)
+    np.testing.assert_allclose(rho[elastic], modes.residuals[elastic], rtol=1e-6, atol=1e-15)
+    modal_mass = np.real(np.einsum("ij,ij->j", modes.shapes.conj(), mass_x))
+    np.testing.assert_allclose(modal_mass, 1.0, rtol=1e-12)
+
+
+@pytest.mark.parametrize("speed", SPEEDS_RAD_S)
+def test_clusters_of_distinct_blocks_are_left_as_they_are(speed, monkeypatch) -> None:
+    """Leaving a cluster whose modes lie in distinct blocks alone gives the modes the full
+    resolution (eq. N.3) gives, up to the order of equal modes within their cluster: each
+    mode of one is a mode of the other (|x^H M x'| = 1), with the same energy sign."""
+    system = _system()
+    modes = _solved(speed, True, monkeypatch)
+    full = resolve_degenerate_mode_sets(system, [modes], operators=mass_and_gyroscopic)[0]
+    short = resolve_degenerate_mode_sets(
+        system, [modes], operators=mass_and_gyroscopic, block_of_rows=block_of_rows
+    )[0]
+    mass, _ = mass_and_gyroscopic(system, modes)
+    overlap = np.abs(short.shapes.conj().T @ (mass @ full.shapes))
+    match = np.argmax(overlap, axis=1)
+    np.testing.assert_allclose(overlap[np.arange(modes.n_modes), match], 1.0, rtol=1e-9)
+    assert sorted(match.tolist()) == list(range(modes.n_modes))  # a permutation
+    np.testing.assert_allclose(full.eigenvalues[match], short.eigenvalues, rtol=1e-14)
+    np.testing.assert_array_equal(full.energy_signs[match], short.energy_signs)
+    elastic = np.flatnonzero(~modes.is_rigid_body)
+    clusters = [
+        elastic[c]
+        for c in degenerate.frequency_clusters(
+            modes.frequencies_hz[elastic],
+            degenerate.DEGENERATE_RELATIVE_GAP,
+            modes.eigenvalues[elastic],
+        )
+    ]
+    kept = degenerate._coupled_clusters(modes, clusters, block_of_rows(system, modes))
+    if speed == 0.0:
+        # at rest each disk's forward and backward waves share a block: all are resolved
+        assert len(kept) == len(clusters) and any(len(c) == 6 for c in kept)
+    else:
+        assert len(kept) < len(clusters) - 5  # the copies' clusters are left alone
+
+
+@pytest.mark.parametrize("speed", SPEEDS_RAD_S)
+def test_copies_named_once_get_the_names_of_copies_named_each(speed, monkeypatch) -> None:
+    system = _system()
+    modes = _solved(speed, True, monkeypatch)
+    ((energy, labels),) = describe_mode_sets(system, [modes])
+    monkeypatch.setattr(
+        harmonic_naming, "twin_copy_sources", lambda system, modes: np.arange(modes.n_modes)
+    )
+    ((energy_each, labels_each),) = describe_mode_sets(system, [modes])
+    assert labels == labels_each
+    np.testing.assert_allclose(energy.by_category, energy_each.by_category, atol=1e-13)
+    np.testing.assert_allclose(
+        energy.strain_by_category, energy_each.strain_by_category, atol=1e-13
+    )
