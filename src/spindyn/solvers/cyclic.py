@@ -247,6 +247,12 @@ def solve_cyclic(
         )
 
 
+SMALL_BATCH_MAX_BLOCKS = 3
+"""Most blocks of one batch of small blocks (eq. S.26): the cut-off nth, updated between
+batches, then stops the blocks whose lower bound lies above it from being solved at all (the
+example's sweep solved 10 disk harmonics a speed where 5 reach its 45 modes)."""
+
+
 def _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral, whole_half=False):
     """Modes of every block that can contribute (eq. S.19): (found, rigid), or None if the
     reduced lateral modes (eq. S.23) are not certified (eqs. S.24-S.25); ``whole_half``:
@@ -292,6 +298,7 @@ def _solve_blocks(dec, spin_speed_rad_s, n_modes, lateral, whole_half=False):
                 and batched[kinds[i]]
                 and bound[kinds[i]] <= ceiling
                 and stack_key(dec, kinds[i]) == key
+                and len(batch) < SMALL_BATCH_MAX_BLOCKS
             ):
                 batch.append(kinds[i])
                 i += 1
