@@ -115,8 +115,9 @@ def plot_campbell(
     -------
     The Axes, x in rpm and y in Hz; the legend is outside on the right.
     """
+    placed = ax is None and color_by is None  # its own figure, without a colour bar
     if ax is None:
-        ax = new_figure(9.0, 5.6).add_subplot()
+        ax = new_figure(9.0, 5.6, layout="none" if placed else "constrained").add_subplot()
     speeds = np.asarray(result.spin_speed_rpm, dtype=float)
     freqs = np.asarray(result.frequency_hz, dtype=float)
     labels = list(result.track_labels)
@@ -158,17 +159,48 @@ def plot_campbell(
     name = result.model_name
     ax.set_title(title or (f"Campbell diagram: {name}" if name else "Campbell diagram"))
     ax.grid(True, linewidth=0.4, alpha=0.5)
-    if not ax.get_legend_handles_labels()[0]:
-        return ax
-    ax.legend(
-        fontsize=7.5,
-        loc="upper left",
-        bbox_to_anchor=(1.01, 1.0),
-        borderaxespad=0.0,
-        ncol=1 if len(unique) <= 22 else 2,
-        frameon=False,
-    )
+    legend = None
+    if ax.get_legend_handles_labels()[0]:
+        legend = ax.legend(
+            fontsize=7.5,
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
+            borderaxespad=0.0,
+            ncol=1 if len(unique) <= 22 else 2,
+            frameon=False,
+        )
+    if placed:
+        _place_axes(ax, legend, top)
     return ax
+
+
+MARGINS_IN = {"bottom": 0.62, "top": 0.38, "right": 0.12, "gap": 0.1}
+"""Room around the axes [inch]: the x tick labels and label, the title, the figure's edge,
+and between the axes and the legend."""
+
+
+def _place_axes(ax: Any, legend: Any, top_hz: float) -> None:
+    """The axes of a Campbell diagram's own figure placed without a layout engine: the left
+    margin from the number of digits of the largest frequency tick (and the y label), the
+    right from the legend's width, measured once. (The constrained layout measures every
+    text of the figure for the same result, ~40 ms of a 0.12 s picture.)"""
+    fig = ax.figure
+    width_in, height_in = fig.get_size_inches()
+    digits = len(f"{max(top_hz, 1.0):.0f}")
+    left_in = 0.42 + 0.085 * digits
+    legend_in = 0.0
+    if legend is not None:
+        legend_in = legend.get_window_extent(fig.canvas.get_renderer()).width / fig.dpi
+    right_in = MARGINS_IN["right"] + legend_in + (MARGINS_IN["gap"] if legend is not None else 0)
+    bottom_in, top_in = MARGINS_IN["bottom"], MARGINS_IN["top"]
+    ax.set_position(
+        [
+            left_in / width_in,
+            bottom_in / height_in,
+            max(0.2, 1.0 - (left_in + right_in) / width_in),
+            1.0 - (bottom_in + top_in) / height_in,
+        ]
+    )
 
 
 def _speed_lines(ax: Any, orders: Sequence[int], x_max: float, top: float) -> None:
