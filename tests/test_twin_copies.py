@@ -98,7 +98,7 @@ def test_clusters_of_distinct_blocks_are_left_as_they_are(speed, monkeypatch) ->
             modes.eigenvalues[elastic],
         )
     ]
-    kept = degenerate._coupled_clusters(modes, clusters, block_of_rows(system, modes))
+    kept = degenerate.coupled_clusters(modes.shapes, clusters, block_of_rows(system, modes))
     if speed == 0.0:
         # at rest each disk's forward and backward waves share a block: all are resolved
         assert len(kept) == len(clusters) and any(len(c) == 6 for c in kept)

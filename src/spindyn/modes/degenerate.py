@@ -93,7 +93,7 @@ def resolve_degenerate_mode_sets(
     ``harmonic_modes.mass_and_gyroscopic``), for the products the sets do not carry.
     ``block_of_rows``: where the shapes' coordinates are those of a block-diagonal pencil
     (``harmonic_modes.block_of_rows``), the clusters of modes of distinct blocks are left as
-    they are (``_coupled_clusters``).
+    they are (``coupled_clusters``).
     """
     sets = list(mode_sets)
     if system.gyroscopic_per_rad_s.nnz == 0:
@@ -106,7 +106,7 @@ def resolve_degenerate_mode_sets(
             elastic[c] for c in frequency_clusters(modes.frequencies_hz[elastic], relative_gap, lam)
         ]
         if clusters and block_of_rows is not None:
-            clusters = _coupled_clusters(modes, clusters, block_of_rows(system, modes))
+            clusters = coupled_clusters(modes.shapes, clusters, block_of_rows(system, modes))
         if clusters:
             modes = _resolved_set(system, modes, clusters, overwrite, operators)
         out.append(modes)
@@ -118,17 +118,23 @@ BlockOfRows = Callable[[SpinningSystem, ModeSet], "NDArray[np.int64] | None"]
 belongs to (modes in harmonic coordinates), or None."""
 
 
-def _coupled_clusters(
-    modes: ModeSet, clusters: list[NDArray[np.int64]], row_blocks: NDArray[np.int64] | None
+def coupled_clusters(
+    shapes: NDArray[np.complex128],
+    clusters: list[NDArray[np.int64]],
+    row_blocks: NDArray[np.int64] | None,
 ) -> list[NDArray[np.int64]]:
-    """The clusters not already in the spin's eigenbasis: a cluster whose modes lie each in
-    one block of a block-diagonal pencil, no two in the same block, has diagonal X^H M X and
-    X^H G1 X (the identical disks' copies of one mode at k >= 2), so any rotation of it
-    (eq. N.3) only re-normalises what ``finalize_modes`` normalised already."""
-    if row_blocks is None:
+    """The clusters (column indices of ``shapes``) whose modes are not each alone in a block
+    of a block-diagonal pencil (``row_blocks``: the block of each row; None: all clusters).
+    A cluster whose modes lie each in one block, no two in the same (the identical disks'
+    copies of one mode at k >= 2), has diagonal X^H A X for every block-diagonal A: it is
+    the spin's eigenbasis already, so a rotation of it (eq. N.3) only re-normalises what
+    ``finalize_modes`` normalised, and each of its modes overlaps only the previous speed's
+    mode of its own block, which the tracker's assignment then follows without an alignment
+    (eq. N.5)."""
+    if row_blocks is None or not clusters:
         return clusters
     columns = np.concatenate(clusters)
-    nonzero = np.abs(modes.shapes[:, columns]) > 0
+    nonzero = np.abs(shapes[:, columns]) > 0
     n = nonzero.shape[0]
     first = row_blocks[np.argmax(nonzero, axis=0)]
     last = row_blocks[n - 1 - np.argmax(nonzero[::-1], axis=0)]
