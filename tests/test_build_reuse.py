@@ -53,3 +53,20 @@ def test_the_assembly_pattern_is_the_sum_of_the_element_matrices():
     direct = assemble(matrices, dofs, 60)
     np.testing.assert_allclose(pattern.assemble(matrices).toarray(), direct.toarray(), atol=1e-14)
     assert pattern.assemble(matrices).has_sorted_indices
+
+
+def test_block_diagonal_equals_scipys() -> None:
+    import scipy.sparse as sp
+
+    from spindyn.assembly import block_diagonal
+
+    shapes = [(32, 32), (0, 0), (5, 7), (40, 40), (1, 3), (4, 4)]
+    mats = [
+        sp.random(n, m, density=0.3, format="csr", random_state=i)
+        for i, (n, m) in enumerate(shapes)
+    ]
+    mats[-1] = sp.csr_matrix((4, 4))  # an empty block
+    ours, theirs = block_diagonal(mats), sp.block_diag(mats, format="csr")
+    assert ours.shape == theirs.shape == (82, 86)
+    assert (ours != theirs).nnz == 0 and ours.nnz == theirs.nnz
+    assert block_diagonal([]).shape == (0, 0)

@@ -85,3 +85,21 @@ def assemble(
 def zeros(n_dofs: int) -> sp.csr_matrix:
     """An all-zero sparse matrix of size n_dofs."""
     return sp.csr_matrix((n_dofs, n_dofs))
+
+
+def block_diagonal(matrices: list[sp.spmatrix]) -> sp.csr_matrix:
+    """The CSR block-diagonal matrix of ``matrices`` (any shapes), from their CSR arrays
+    directly: ``scipy.sparse.block_diag`` goes through COO and costs ~1 ms for the ~15 small
+    blocks of a harmonic pencil, this ~0.05 ms. Entries equal to scipy's, in the same order."""
+    blocks = [sp.csr_matrix(m) for m in matrices]
+    if not blocks:
+        return sp.csr_matrix((0, 0))
+    rows = np.cumsum([0, *(b.shape[0] for b in blocks)])
+    cols = np.cumsum([0, *(b.shape[1] for b in blocks)])
+    nnz = np.cumsum([0, *(b.nnz for b in blocks)])
+    data = np.concatenate([b.data for b in blocks])
+    indices = np.concatenate([b.indices + c for b, c in zip(blocks, cols[:-1], strict=True)])
+    indptr = np.concatenate(
+        [[0], *(b.indptr[1:] + n for b, n in zip(blocks, nnz[:-1], strict=True))]
+    )
+    return sp.csr_matrix((data, indices, indptr), shape=(int(rows[-1]), int(cols[-1])))

@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from spindyn.assembly import block_diagonal
 from spindyn.modes.disk_descriptors import descriptors_from_coefficients, norms_from_coefficients
 from spindyn.modes.energy import ModeEnergy, energy_from_forms
 from spindyn.modes.labels import DiskLabels, disk_mode_mask, labels_of
@@ -215,7 +216,7 @@ def _harmonic_naming(
     blocks = [_block_operators(parts, dec, b, cache["blocks"]) for b in rows.blocks]
     mapped = sp.hstack([t for t, _ in blocks], format="csr")
     forms = sp.vstack(
-        [sp.block_diag([f[i] for _, f in blocks], format="csr") for i in range(N_FORMS)],
+        [block_diagonal([f[i] for _, f in blocks]) for i in range(N_FORMS)],
         format="csr",
     )
     nonzero = np.flatnonzero(np.diff(forms.indptr))

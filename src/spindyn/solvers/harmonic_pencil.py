@@ -29,6 +29,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
+from spindyn.assembly import block_diagonal
 from spindyn.pencil import ParametricPencil
 from spindyn.solvers.harmonic import MATRIX_FIELDS, HarmonicDecomposition
 from spindyn.system import SpinningSystem
@@ -172,9 +173,7 @@ def harmonic_pencil(
     first = {b: int(s) for b, s in zip(blocks, starts[:-1], strict=True)}
     coordinates = np.concatenate(coords) if coords else np.zeros(0, np.int64)
     mats = [
-        sp.block_diag([dec.blocks[b].matrices[i] for b in blocks], format="csr")
-        if blocks
-        else sp.csr_matrix((0, 0))
+        block_diagonal([dec.blocks[b].matrices[i] for b in blocks])
         for i in range(len(MATRIX_FIELDS))
     ]
     basis = sp.csr_matrix(dec.basis_columns(coordinates))
