@@ -136,13 +136,21 @@ def _names_survive_alignment(
 
 
 def _resolved_and_named(
-    system: SpinningSystem, reported: Callable[[ModeSet], NDArray[np.int64]], modes: ModeSet
+    system: SpinningSystem,
+    reported: Callable[[ModeSet], NDArray[np.int64]],
+    modes: ModeSet,
+    keep_mass_shapes: bool = True,
 ) -> _Named:
     """``_resolved`` and the names of the modes ``reported`` picks: the per-speed part of a
-    Campbell sweep's post-processing, done where the speed was solved."""
+    Campbell sweep's post-processing, done where the speed was solved. Without
+    ``keep_mass_shapes`` the M x of modes in harmonic coordinates is left out: it is half of
+    what a worker sends back, and the tracker forms it again from the block-diagonal pencil
+    in a tenth of the time its pickling and transfer take."""
     resolved = _resolved(system, modes)
     keep = reported(resolved)
     ((energy, labels),) = describe_mode_sets(system, [resolved.subset(keep)])
+    if not keep_mass_shapes and resolved.coordinates is not None:
+        resolved = replace(resolved, mass_shapes=None)
     return _Named(resolved, keep, energy.by_category, labels)
 
 
@@ -221,6 +229,7 @@ def _streamed_batches(
     progress: Callable[[int, int], None] | None,
     max_frequency_hz: float | None,
     reported: Callable[[ModeSet], NDArray[np.int64]],
+    keep_mass_shapes: bool = True,
 ) -> Iterator[list[_Named]]:
     """Every speed's ``_Named`` modes in order (resolved and named by the solver's workers),
     in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes (one
@@ -229,7 +238,9 @@ def _streamed_batches(
     hand and what the solver runs ahead are alive."""
     per_speed = shape_bytes(system, n_modes)
     size = max(1, min(POSTPROCESS_BATCH_MAX_SPEEDS, POSTPROCESS_BATCH_BYTES // per_speed))
-    finish = functools.partial(_resolved_and_named, system, reported)
+    finish = functools.partial(
+        _resolved_and_named, system, reported, keep_mass_shapes=keep_mass_shapes
+    )
     stream = _resolved_stream(
         system, list(speeds_rpm), n_modes, solver, progress, max_frequency_hz, finish, True
     )
@@ -363,7 +374,9 @@ def campbell(
     lines = _CampbellLines(keep_modal_results or keep_shapes, stream)
     try:
         done = 0
-        batches = _streamed_batches(system, speeds, n_solved, solver, progress, band, reported)
+        batches = _streamed_batches(
+            system, speeds, n_solved, solver, progress, band, reported, keep_shapes
+        )
         for batch in batches:
             sets = [named.modes for named in batch]
             signs = [energy_signs(system, ms) for ms in sets]

@@ -169,8 +169,10 @@ BANDED_FIELDS = ("shapes", "left_shapes", "mass_shapes", "velocity_shapes")
 class ColumnBands:
     """An (n, k) array as the band of rows from each column's first to its last non-zero
     entry: ``values`` holds the bands one after another, column j from ``start[j]`` to
-    ``stop[j]``. ``array()`` restores the array bit for bit (-0.0 counts as non-zero), in
-    its dtype and memory order."""
+    ``stop[j]``. ``array()`` restores the array, in its dtype and memory order: the values
+    in the bands bit for bit, the zeros outside them as +0.0 (a zero of a mode outside its
+    block can carry the sign of the factor that scaled the mode, -0.0, which no computation
+    of spindyn reads)."""
 
     shape: tuple[int, int]
     dtype: np.dtype  # type: ignore[type-arg]
@@ -185,7 +187,7 @@ class ColumnBands:
         else ``a`` itself."""
         if not isinstance(a, np.ndarray) or a.ndim != 2 or a.size == 0:
             return a
-        nonzero = _bits_set(a)
+        nonzero = a != 0
         n = a.shape[0]
         start = np.where(nonzero.any(axis=0), np.argmax(nonzero, axis=0), 0)
         stop = np.where(nonzero.any(axis=0), n - np.argmax(nonzero[::-1], axis=0), 0)
@@ -205,12 +207,3 @@ def _band_mask(n: int, start: NDArray[np.int64], stop: NDArray[np.int64]) -> NDA
     """(k, n): True on the rows of each column's band (the transposed array's order)."""
     rows = np.arange(n)
     return (rows >= start[:, None]) & (rows < stop[:, None])
-
-
-def _bits_set(a: NDArray[np.generic]) -> NDArray[np.bool_]:
-    """Entries of ``a`` with any bit set (not +0)."""
-    if np.iscomplexobj(a):
-        return _bits_set(a.real) | _bits_set(a.imag)
-    if np.issubdtype(a.dtype, np.floating):
-        return (a != 0) | np.signbit(a)
-    return a != 0

@@ -123,11 +123,11 @@ class ModeTracker:
                 for i, one in enumerate(sets)
                 for done in self.add_many([one], overwrite, None if signs is None else [signs[i]])
             ]
-        if sets[0].coordinates is not None and sets[0].mass_shapes is None:
-            raise ValueError("modes in harmonic coordinates need their mass_shapes to be tracked")
+        if sets[0].coordinates is not None and sets[0].mass_shapes is None and self.system is None:
+            raise ValueError("modes in harmonic coordinates need their mass_shapes or the system")
         own = overwrite and len(sets) == 1 and sets[0].shapes.flags.c_contiguous
         all_x = sets[0].shapes if own else np.ascontiguousarray(np.hstack([m.shapes for m in sets]))
-        all_mx = _mass_products(self.mass, sets, all_x, own)
+        all_mx = _mass_products(self._mass_of(sets[0]), sets, all_x, own)
         bounds = np.cumsum([0, *counts])
         out = []
         for s, (modes, a, b) in enumerate(zip(sets, bounds[:-1], bounds[1:], strict=True)):
@@ -171,6 +171,15 @@ class ModeTracker:
             self._previous = _Previous(x, mx, ids, kappa, modes.coordinates, _modal_masses(x, mx))
             out.append((ids, modes))
         return out
+
+    def _mass_of(self, modes: ModeSet) -> sp.spmatrix:
+        """M in the coordinates of ``modes``' shapes: the system's, or the block-diagonal
+        pencil's in harmonic coordinates (eq. S.34)."""
+        if modes.coordinates is None or self.system is None:
+            return self.mass
+        from spindyn.solvers.harmonic_modes import mass_and_gyroscopic
+
+        return mass_and_gyroscopic(self.system, modes)[0]
 
     def _comparable(
         self,

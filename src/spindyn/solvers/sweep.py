@@ -86,10 +86,10 @@ def sweep_modes(
 
 STREAM_WINDOW_BYTES = 64 * 2**20
 """Mode shapes (bytes) a streamed sweep solves ahead of the speed it hands over: the speeds
-are submitted in chunks of at most a half of it per worker, as many chunks in flight as it
-holds and at least one more than there are workers (a model whose one speed exceeds the
-window has n_workers + 1 speeds in flight). A process sweep measures a speed by what its
-first speed, solved before the fork, sends through the pipe."""
+are submitted in chunks of at most a half of it per worker, two chunks per worker in flight
+(one more in a process sweep); a model whose one chunk exceeds a worker's share has
+n_workers + 1 chunks in flight. A process sweep measures a speed by what its first speed,
+solved before the fork, sends through the pipe."""
 
 FMAX_WINDOW_MIN_SPEEDS = 64
 """Fewest speeds per window of a ``max_frequency_hz`` sweep (each window re-does the
@@ -315,9 +315,11 @@ def _solved_in_order(
         else:
             threads_pool = stack.enter_context(ThreadPoolExecutor(n_workers))
             submit = lambda c: threads_pool.submit(lambda: [one(w) for w in c])  # noqa: E731
-        # as many chunks in flight as the window holds, and at least one more than there are
-        # workers, so that none waits for the caller to hand it the next
-        ahead = max(n_workers + 1, STREAM_WINDOW_BYTES // (chunk * per_speed))
+        # two chunks a worker in flight (and one more for processes, whose call queue the
+        # caller refills only as it takes results), unless one chunk is already above its
+        # share of the window: then one a worker and one more, so that none waits
+        share = STREAM_WINDOW_BYTES // (2 * n_workers)
+        ahead = 2 * n_workers + int(processes) if chunk * per_speed <= share else n_workers + 1
         pending = deque(submit(c) for c in chunks[:ahead])
         # a caller that stops early (an error, Ctrl-C) waits for no speed not yet started
         stack.callback(lambda: [future.cancel() for future in pending])
