@@ -81,16 +81,18 @@ def dense_baseline_s() -> float:
         return (time.perf_counter() - t0) / len(speeds)
 
 
-def solver_only_s(n_speeds: int = 101) -> float:
-    """``sweep_modes`` alone on the paper's model, 101 speeds, 45 modes (what the 30-mode
-    Campbell diagram solves), 2 workers [s]."""
-    from spindyn.solvers.sweep import sweep_modes
+def solver_only_s(n_speeds: int = 101, harmonic: bool = False) -> float:
+    """The sweep alone on the paper's model, 101 speeds, 45 modes (what the 30-mode Campbell
+    diagram solves), 2 workers [s]: certified modes kept in harmonic coordinates, as
+    ``campbell`` keeps them (``harmonic``), or expanded to the model's DOFs (``sweep_modes``)."""
+    from spindyn.solvers.sweep import iter_sweep_modes
 
     system = hdd_system()
     speeds = list(np.linspace(0.0, 10_000 * np.pi / 30, n_speeds))
     with threadpool_limits(limits=1):
         t0 = time.perf_counter()
-        sweep_modes(system, speeds, 45)
+        for _ in iter_sweep_modes(system, speeds, 45, harmonic_shapes=harmonic):
+            pass
         return time.perf_counter() - t0
 
 
@@ -159,11 +161,13 @@ def main() -> None:
     stages()
     dense = dense_baseline_s()
     print(f"baseline: dense state-space QR, one speed of the paper model: {dense:.3f} s")
-    solver = solver_only_s()
-    print(
-        f"solver only (sweep_modes, 101 speeds, 45 modes, in-process): {solver:.3f} s = "
-        f"{1e3 * solver / 101:.1f} ms/speed, {dense / (solver / 101):.0f}x the dense QR per speed"
-    )
+    for harmonic, what in ((True, "kept in harmonic coordinates, as campbell"), (False, "in q")):
+        solver = min(solver_only_s(harmonic=harmonic) for _ in range(opts.repeat))
+        print(
+            f"solver only (101 speeds, 45 modes, in-process, modes {what}, best of "
+            f"{opts.repeat}): {solver:.3f} s = {1e3 * solver / 101:.1f} ms/speed, "
+            f"{dense / (solver / 101):.0f}x the dense QR per speed"
+        )
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "out")
         cases: list[tuple[str, list[str], int]] = [
@@ -234,7 +238,11 @@ def main() -> None:
             print(line, flush=True)
         if opts.memory:
             ratio = peaks[20_000] / peaks[200]
-            print(f"peak memory 20 000 / 200 speeds: {ratio:.2f} (target <= 1.2)")
+            growth = (peaks[20_000] - peaks[200]) / (20_000 - 200)
+            print(
+                f"peak memory 20 000 / 200 speeds: {ratio:.2f}; growth {growth / 1e3:.1f} kB a "
+                "speed (the records the result keeps: 32 bytes a mode, plus the label counts)"
+            )
 
 
 if __name__ == "__main__":

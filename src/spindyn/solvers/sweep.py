@@ -14,7 +14,6 @@ from __future__ import annotations
 import contextlib
 import math
 import multiprocessing
-import pickle
 from collections import deque
 from collections.abc import Callable, Generator, Iterator, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -85,11 +84,11 @@ def sweep_modes(
 
 
 STREAM_WINDOW_BYTES = 64 * 2**20
-"""Mode shapes (bytes) a streamed sweep solves ahead of the speed it hands over: the speeds
-are submitted in chunks of at most a half of it per worker, two chunks per worker in flight
-(one more in a process sweep); a model whose one chunk exceeds a worker's share has
-n_workers + 1 chunks in flight. A process sweep measures a speed by what its first speed,
-solved before the fork, sends through the pipe."""
+"""Mode shapes (bytes) a streamed sweep solves ahead of the speed it hands over: two chunks
+per worker in flight (one more in a process sweep), each of at most this / (2 n_workers + 1)
+of shapes; a model whose one speed exceeds that has n_workers + 1 speeds in flight. A process
+sweep measures a speed by the arrays its first speed's result holds (``array_bytes``; that
+speed is solved before the fork)."""
 
 FMAX_WINDOW_MIN_SPEEDS = 64
 """Fewest speeds per window of a ``max_frequency_hz`` sweep (each window re-does the
@@ -295,12 +294,13 @@ def _solved_in_order(
     if processes:
         # the first speed is solved here, before the fork: the caches it fills (whirl
         # halves, harmonic pencils, naming operators) are inherited by every worker instead
-        # of being made again in each, and its size (what a speed sends through the pipe)
-        # sets the chunks
+        # of being made again in each, and its size (the arrays a speed's result holds once
+        # it is back in this process) sets the chunks
         first.append(one(speeds[0]))
-        per_speed = max(1, len(pickle.dumps(first[0], protocol=pickle.HIGHEST_PROTOCOL)))
+        per_speed = max(1, array_bytes(first[0]))
         speeds = speeds[1:]
-    cap = max(1, STREAM_WINDOW_BYTES // (2 * n_workers * per_speed))
+    # at most the window in flight: ``ahead`` chunks of at most ``cap`` speeds
+    cap = max(1, STREAM_WINDOW_BYTES // ((2 * n_workers + 1) * per_speed))
     chunks = _guided_chunks(speeds, n_workers, cap) if processes else [[w] for w in speeds]
     chunk = max((len(c) for c in chunks), default=1)
     with contextlib.ExitStack() as stack:
@@ -332,6 +332,21 @@ def _solved_in_order(
                 pending.append(submit(following))
             yield from results
             del results
+
+
+def array_bytes(value: Any) -> int:
+    """Bytes of the NumPy arrays ``value`` holds: its own, or those of its dataclass fields,
+    tuple, list and dict items, recursively."""
+    if isinstance(value, np.ndarray):
+        return int(value.nbytes)
+    if isinstance(value, tuple | list):
+        return sum(array_bytes(v) for v in value)
+    if isinstance(value, dict):
+        return sum(array_bytes(v) for v in value.values())
+    fields = getattr(value, "__dataclass_fields__", None)
+    if fields is not None:
+        return sum(array_bytes(getattr(value, name, None)) for name in fields)
+    return 0
 
 
 def _guided_chunks(speeds: list[float], n_workers: int, cap: int) -> list[list[float]]:
