@@ -107,9 +107,8 @@ import numpy as np
 import spindyn.analysis as analysis
 from spindyn.cli.common import load_model_arg
 from spindyn.modes.tracking import ModeTracker
-from spindyn.plotting import plot_campbell
 from spindyn.results import CsvStream
-from spindyn.solvers.harmonic_modes import mass_and_gyroscopic
+from spindyn.solvers.harmonic_modes import block_of_rows, mass_and_gyroscopic
 from spindyn.solvers.sweep import iter_sweep_modes
 mark("imports (analysis, plotting)")
 class A: model = EXAMPLE; set = []
@@ -118,7 +117,9 @@ mark("model load + build")
 speeds = np.linspace(0.0, 10000.0, 101)
 raw = list(iter_sweep_modes(system, list(analysis.rpm_to_rad_s(speeds)), 45, harmonic_shapes=True))
 mark("sweep (solver, 101 speeds, 45 modes, kept in harmonic coordinates as campbell does)")
-sets = analysis.resolve_degenerate_mode_sets(system, raw, operators=mass_and_gyroscopic)
+sets = analysis.resolve_degenerate_mode_sets(
+    system, raw, operators=mass_and_gyroscopic, block_of_rows=block_of_rows
+)
 mark("degenerate resolution")
 tracked = ModeTracker(system.mass, system=system).add_many(sets)
 kept = [m.subset(analysis._lowest(m, 30)) for _, m in tracked]
@@ -132,9 +133,11 @@ stream.commit()
 mark("CSV")
 result = analysis.campbell(system, speeds, n_modes=30, keep_modal_results=False)
 mark("campbell() again, end to end in-process (workers resolve and name, parent tracks)")
-ax = plot_campbell(result)
-ax.figure.savefig(OUT + ".png", dpi=120)
-mark("plot + save PNG")
+import matplotlib.backends.backend_agg, matplotlib.figure
+mark("matplotlib import (the command's picture helper does it during the start-up)")
+from spindyn.cli.drawing import draw_picture
+draw_picture(OUT + ".png", "spindyn.plotting.campbell:plot_campbell", {"result": result})
+mark("plot + write PNG (as the picture helper draws it)")
 """
 
 
