@@ -120,3 +120,21 @@ def test_copies_named_once_get_the_names_of_copies_named_each(speed, monkeypatch
     np.testing.assert_allclose(
         energy.strain_by_category, energy_each.strain_by_category, atol=1e-13
     )
+
+
+def test_the_naming_cache_keeps_the_latest_sets_only(monkeypatch) -> None:
+    """Naming operators are kept per set of blocks, at most ``NAMING_CACHE_MAX_SETS`` of them
+    (the oldest dropped first), so that a long session's memory does not grow with them."""
+    system = load_model(HDD_EXAMPLE).build_system()
+    monkeypatch.setattr(harmonic_naming, "NAMING_CACHE_MAX_SETS", 2)
+    sets = [
+        cyclic.solve_cyclic(system, w, n, harmonic=True)
+        for w, n in ((0.0, 45), (800.0, 12), (800.0, 45))
+    ]
+    assert len({m.coordinates.blocks for m in sets}) == 3
+    for modes in sets:
+        describe_mode_sets(system, [modes])
+    kept = system.__dict__[harmonic_naming.CACHE_KEY]["sets"]
+    assert list(kept) == [sets[1].coordinates.blocks, sets[2].coordinates.blocks]
+    ((_, labels),) = describe_mode_sets(system, [sets[0]])  # made again when asked again
+    assert labels and list(kept)[-1] == sets[0].coordinates.blocks and len(kept) == 2

@@ -43,6 +43,9 @@ PARSEVAL_TOLERANCE = 1e-9
 N_FORMS = 2 * len(CATEGORIES) + len(KIND_GROUPS)
 """Kinetic forms per category, strain forms per category, kinetic forms per kind group."""
 
+NAMING_CACHE_MAX_SETS = 16
+"""Sets of blocks whose naming operators are kept per system (a sweep meets a handful)."""
+
 CACHE_KEY = "_harmonic_naming"
 """Where the operators are kept on the system (per block and per set of blocks)."""
 
@@ -190,7 +193,8 @@ def twin_copy_sources(system: SpinningSystem, modes: ModeSet) -> NDArray[np.int6
 def harmonic_naming(
     system: SpinningSystem, parts: StackedParts, rows: HarmonicRows
 ) -> HarmonicNaming:
-    """The ``HarmonicNaming`` of ``rows``' blocks (made once per set of blocks and kept)."""
+    """The ``HarmonicNaming`` of ``rows``' blocks (made once per set of blocks and kept, the
+    ``NAMING_CACHE_MAX_SETS`` latest sets)."""
     cache = system.__dict__.setdefault(
         CACHE_KEY, {"blocks": {}, "sets": {}, "lock": threading.Lock()}
     )
@@ -202,6 +206,8 @@ def harmonic_naming(
         if hit is None:
             hit = _harmonic_naming(system, parts, rows, cache)
             cache["sets"][rows.blocks] = hit
+            while len(cache["sets"]) > NAMING_CACHE_MAX_SETS:
+                del cache["sets"][next(iter(cache["sets"]))]  # the oldest
     return hit  # type: ignore[no-any-return]
 
 
