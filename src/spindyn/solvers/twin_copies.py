@@ -77,18 +77,21 @@ def with_twin_copies(
     for name in MODE_FIELDS:
         value = getattr(representatives, name)
         fields[name] = None if value is None else value[columns]
-    copies = [(n_rigid + j, int(p)) for j, p in enumerate(order.tolist()) if row_shift[p]]
+    # every entry a copy takes: (row, column) in its representative and in the copy
+    copy = n_rigid + np.flatnonzero(row_shift[order] != 0)
+    at = order[copy - n_rigid]
+    sizes = block_rows[at, 1]
+    offset = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes, sizes)
+    rows_from = np.repeat(block_rows[at, 0], sizes) + offset
+    rows_to = rows_from + np.repeat(row_shift[at], sizes)
+    cols_from, cols_to = np.repeat(columns[copy], sizes), np.repeat(copy, sizes)
     for name in SHAPE_FIELDS:
         value = getattr(representatives, name)
         if value is None:
             fields[name] = None
             continue
         out = value[:, columns]
-        for j, p in copies:
-            start, size = block_rows[p]
-            out[:, j] = 0.0
-            out[start + row_shift[p] : start + row_shift[p] + size, j] = value[
-                start : start + size, columns[j]
-            ]
+        out[:, copy] = 0.0
+        out[rows_to, cols_to] = value[rows_from, cols_from]
         fields[name] = out
     return replace(representatives, left_shapes=None, **fields)  # type: ignore[arg-type]
