@@ -122,17 +122,19 @@ class PictureHelper:
             name="spindyn-pictures",
             daemon=True,
         )
-        # forked with SIGINT/SIGTERM blocked, as the pool workers are (processes.worker_pool)
+        # forked with SIGINT/SIGTERM blocked, as the pool workers are (processes.worker_pool),
+        # and known to ``stop`` before an interrupt can be raised
         previous = signal.pthread_sigmask(signal.SIG_BLOCK, INTERRUPTS)
         try:
-            process.start()
-        except OSError:
-            parent_end.close()
-            return
+            try:
+                process.start()
+            except OSError:
+                parent_end.close()
+                return
+            self.process, self.connection = process, parent_end
         finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
             child_end.close()
-        self.process, self.connection = process, parent_end
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
     def draw(self, path: Path, function: str, **kwargs: Any) -> None:
         """Draw ``function(**kwargs)`` into ``path``: in the helper if it runs (then the
@@ -173,18 +175,17 @@ class PictureHelper:
         return _Died()
 
     def stop(self) -> None:
-        """Close the pipe and end the helper (it only ever writes the command's temporary
-        files, which the command discards unless it succeeds)."""
+        """Close the pipe and end the helper: killed, since it holds nothing to clean up (it
+        only ever writes the command's temporary files, which the command discards unless it
+        succeeds)."""
         if self.connection is not None:
             with contextlib.suppress(OSError):
                 self.connection.close()
             self.connection = None
         if self.process is not None:
-            self.process.terminate()
-            self.process.join(TERMINATE_WAIT_S)
-            if self.process.is_alive():
+            with contextlib.suppress(OSError):
                 self.process.kill()
-                self.process.join(TERMINATE_WAIT_S)
+            self.process.join(TERMINATE_WAIT_S)
             self.process = None
 
 
@@ -198,8 +199,8 @@ def picture_helper(modules: tuple[str, ...] = ()) -> Iterator[PictureHelper]:
     matplotlib and ``modules`` (those of the plotting functions it will be sent) while it
     waits; stopped on every exit of the block (pictures not waited for are abandoned)."""
     helper = PictureHelper(modules)
-    helper.start()
     try:
+        helper.start()
         yield helper
     finally:
         helper.stop()
