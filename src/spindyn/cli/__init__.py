@@ -22,7 +22,10 @@ from collections.abc import Iterator, Sequence
 from types import FrameType
 
 from spindyn import atomic
-from spindyn.cli import blas_env  # noqa: F401  (before NumPy loads: see the module)
+from spindyn.cli import (
+    blas_env,  # noqa: F401  (before NumPy loads: see the module)
+    lazy_numpy,  # noqa: F401  (after blas_env, before SciPy loads)
+)
 from spindyn.cli.common import Parser
 from spindyn.errors import ModelError, SolverError
 
