@@ -37,9 +37,9 @@ PICTURE_DPI = 120
 """Resolution of the command line's PNGs [dots per inch]."""
 
 HELPER_NICENESS = 19
-"""Niceness of the helper (the lowest priority): its imports and warm-up run on the core the
-command's serial start-up leaves idle and yield to the solver's workers; when it draws, the
-command only waits for it."""
+"""Niceness of the helper (the lowest priority): its imports run on the core the command's
+serial start-up leaves idle and yield to the solver's workers; when it draws, the command
+only waits for it."""
 
 POLL_S = 0.5
 """How often a wait for the helper checks that it is still alive [s]."""

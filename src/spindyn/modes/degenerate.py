@@ -133,19 +133,27 @@ def coupled_clusters(
     (eq. N.5)."""
     if row_blocks is None or not clusters:
         return clusters
-    columns = np.concatenate(clusters)
-    nonzero = np.abs(shapes[:, columns]) > 0
+    block = column_blocks(shapes[:, np.concatenate(clusters)], row_blocks)
+    out, start = [], 0
+    for members in clusters:
+        mine = block[start : start + len(members)]
+        start += len(members)
+        if not (np.all(mine >= 0) and len(np.unique(mine)) == len(members)):
+            out.append(members)
+    return out
+
+
+def column_blocks(
+    shapes: NDArray[np.complex128], row_blocks: NDArray[np.int64]
+) -> NDArray[np.int64]:
+    """The block (``row_blocks``: the block of each row, blocks one after another) that all
+    the non-zero entries of each column of ``shapes`` lie in; -1 for a column spread over
+    several blocks or all zero."""
+    nonzero = np.abs(shapes) > 0
     n = nonzero.shape[0]
     first = row_blocks[np.argmax(nonzero, axis=0)]
     last = row_blocks[n - 1 - np.argmax(nonzero[::-1], axis=0)]
-    alone = (first == last) & nonzero.any(axis=0)
-    out, start = [], 0
-    for members in clusters:
-        mine = slice(start, start + len(members))
-        start += len(members)
-        if not (np.all(alone[mine]) and len(np.unique(first[mine])) == len(members)):
-            out.append(members)
-    return out
+    return np.where((first == last) & nonzero.any(axis=0), first, -1)
 
 
 Operators = Callable[[SpinningSystem, ModeSet], tuple[sp.spmatrix, sp.spmatrix]]

@@ -25,6 +25,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.assembly import block_diagonal
+from spindyn.modes.degenerate import column_blocks
 from spindyn.modes.disk_descriptors import descriptors_from_coefficients, norms_from_coefficients
 from spindyn.modes.energy import ModeEnergy, energy_from_forms
 from spindyn.modes.labels import DiskLabels, disk_mode_mask, labels_of
@@ -131,14 +132,20 @@ def describe_in_harmonic_coordinates(
     assert modes.coordinates is not None
     source = twin_copy_sources(system, modes)
     distinct = np.flatnonzero(source == np.arange(modes.n_modes))
-    if len(distinct) < modes.n_modes:
-        # a copy of a mode in a twin block has its energies and its name (eq. S.35)
-        energy, labels = describe_in_harmonic_coordinates(system, modes.subset(distinct))
-        at = np.searchsorted(distinct, source)
-        copied = ModeEnergy(
-            energy.by_category[at], energy.strain_by_category[at], energy.kind_kinetic[at]
-        )
-        return copied, [labels[i] for i in at.tolist()]
+    if len(distinct) == modes.n_modes:
+        return _described(system, modes)
+    # a copy of a mode in a twin block has its energies and its name (eq. S.35)
+    energy, labels = _described(system, modes.subset(distinct))
+    at = np.searchsorted(distinct, source)
+    copied = ModeEnergy(
+        energy.by_category[at], energy.strain_by_category[at], energy.kind_kinetic[at]
+    )
+    return copied, [labels[i] for i in at.tolist()]
+
+
+def _described(system: SpinningSystem, modes: ModeSet) -> tuple[ModeEnergy, list[ModeLabel]]:
+    """``describe_in_harmonic_coordinates`` of modes none of which copies another."""
+    assert modes.coordinates is not None
     parts = stacked_parts(system)
     ops = harmonic_naming(system, parts, modes.coordinates)
     y = np.ascontiguousarray(modes.shapes, dtype=complex)
@@ -176,15 +183,11 @@ def twin_copy_sources(system: SpinningSystem, modes: ModeSet) -> NDArray[np.int6
     row_blocks = block_of_rows(system, modes)
     assert row_blocks is not None
     starts = np.searchsorted(row_blocks, np.arange(len(blocks) + 1))
-    nonzero = np.abs(modes.shapes) > 0
-    n = len(row_blocks)
-    first = row_blocks[np.argmax(nonzero, axis=0)]
-    last = row_blocks[n - 1 - np.argmax(nonzero[::-1], axis=0)]
-    alone = (first == last) & nonzero.any(axis=0)
+    block = column_blocks(modes.shapes, row_blocks)
     source = np.arange(modes.n_modes)
     seen: dict[tuple[int, bytes], int] = {}
-    for j in np.flatnonzero(alone).tolist():
-        b = int(first[j])
+    for j in np.flatnonzero(block >= 0).tolist():
+        b = int(block[j])
         key = (dec.blocks[blocks[b]].twin, modes.shapes[starts[b] : starts[b + 1], j].tobytes())
         source[j] = seen.setdefault(key, j)
     return source

@@ -97,6 +97,15 @@ def rigid_body_shapes(system: ParametricPencil, spin_speed_rad_s: float) -> NDAr
     )
 
 
+def oscillatory_order(eigenvalues: NDArray[np.complex128]) -> NDArray[np.int64]:
+    """The oscillatory modes of ``eigenvalues`` in the order ``finalize_modes`` keeps them:
+    Im lambda > 0 and |lambda| not below the rigid-body limit, by Im lambda (stable)."""
+    near_zero = np.abs(eigenvalues) < 2.0 * np.pi * RIGID_BODY_FREQUENCY_HZ
+    oscillatory = ~near_zero & (eigenvalues.imag > 0.0)
+    kept = np.flatnonzero(oscillatory)
+    return kept[np.argsort(eigenvalues[kept].imag, kind="stable")]
+
+
 def finalize_modes(
     system: ParametricPencil,
     spin_speed_rad_s: float,
@@ -121,10 +130,8 @@ def finalize_modes(
     """
     lam = np.asarray(eigenvalues, dtype=complex)
     x = np.asarray(shapes, dtype=complex)
-    rigid_limit = 2.0 * np.pi * RIGID_BODY_FREQUENCY_HZ
-    near_zero = np.abs(lam) < rigid_limit
-    oscillatory = (~near_zero) & (lam.imag > 0.0)
-    order = np.flatnonzero(oscillatory)[np.argsort(lam[oscillatory].imag, kind="stable")]
+    near_zero = np.abs(lam) < 2.0 * np.pi * RIGID_BODY_FREQUENCY_HZ
+    order = oscillatory_order(lam)
     lam_osc, x_osc = lam[order], x[:, order]
     y_osc = None if left_shapes is None else np.asarray(left_shapes, dtype=complex)[:, order]
 

@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from spindyn.modeset import ModeSet
-from spindyn.solvers.checks import RIGID_BODY_FREQUENCY_HZ
+from spindyn.solvers.checks import oscillatory_order
 
 SHAPE_FIELDS = ("shapes", "mass_shapes", "velocity_shapes")
 """The (n, k) arrays of a finalized conservative ModeSet (left_shapes is None there)."""
@@ -33,15 +33,6 @@ MODE_FIELDS = (
     "energy_signs",
 )
 """The per-mode arrays of a ModeSet."""
-
-
-def finalized_order(eigenvalues: NDArray[np.complex128]) -> NDArray[np.int64]:
-    """The oscillatory modes of ``eigenvalues`` in the order ``finalize_modes`` keeps them:
-    Im lambda > 0 and |lambda| above the rigid-body limit, by Im lambda (stable)."""
-    limit = 2.0 * np.pi * RIGID_BODY_FREQUENCY_HZ
-    oscillatory = (np.abs(eigenvalues) >= limit) & (eigenvalues.imag > 0.0)
-    kept = np.flatnonzero(oscillatory)
-    return kept[np.argsort(eigenvalues[kept].imag, kind="stable")]
 
 
 def with_twin_copies(
@@ -65,10 +56,10 @@ def with_twin_copies(
     positions = np.flatnonzero(representative == np.arange(len(representative)))
     n_rigid = int(representatives.is_rigid_body.sum())
     finalized = np.full(len(representative), -1, dtype=np.int64)
-    finalized[positions[finalized_order(eigenvalues[positions])]] = n_rigid + np.arange(
+    finalized[positions[oscillatory_order(eigenvalues[positions])]] = n_rigid + np.arange(
         representatives.n_modes - n_rigid
     )
-    order = finalized_order(eigenvalues)
+    order = oscillatory_order(eigenvalues)
     source = finalized[representative[order]]
     if np.any(source < 0):
         raise ValueError("a twin copy whose representative was not finalized")
