@@ -65,10 +65,11 @@ def test_campbell_draws_into_a_given_axes_and_saves_a_real_png(tiny_result, tmp_
 
 
 def _coordinate_of(system, part: str, node: int, kind: str) -> int:
-    """Column j of T with x[part, node, kind] = q_j."""
+    """Column j of T0 that x[part, node, kind] names (eq. Y.3: for a DOF tied to a free
+    beam's node, that node's deformation, which moves it alone)."""
     sub, rows = system.part(part)
     row = rows.start + sub.dofs.index(node, kind)
-    cols = system.transformation[row].indices
+    cols = system.naming[row].indices
     assert len(cols) == 1
     return int(cols[0])
 

@@ -74,13 +74,6 @@ def xfail(reason: str):
     return pytest.mark.xfail(strict=True, reason=reason)
 
 
-INERTIA_1E300 = (
-    "m, I_d, I_p = 1e300, 1e300, 1.2e300: the forward conical root is the nutation "
-    "I_p Omega / I_d = 144.0 Hz (closed form), returned as a certified 0 Hz rigid-body mode "
-    "(error bound 0) by every path"
-)
-
-
 NEAR_FREE = (
     "bearings 1e-3 N/m (a nearly free rotor): the translations and the backward conical mode "
     "lie below the 0.05 Hz rigid-body limit; the K null space (eq. S.4) takes three of them "
@@ -110,13 +103,11 @@ NEAR_FREE = (
             {"mass_kg": 1e300, "diametral_kg_m2": 1e300, "polar_kg_m2": 1.2e300},
             "auto",
             id="inertia1e300-auto",
-            marks=xfail(INERTIA_1E300),
         ),
         pytest.param(
             {"mass_kg": 1e300, "diametral_kg_m2": 1e300, "polar_kg_m2": 1.2e300},
             "dense",
             id="inertia1e300-dense",
-            marks=xfail(INERTIA_1E300),
         ),
     ],
 )
@@ -208,16 +199,21 @@ def test_cli_with_extreme_bearings_exits_0_certified_or_1_in_one_line(radial_n_m
 
 
 @pytest.mark.parametrize("solver", ["auto", "dense", "sparse"])
-def test_a_1e8_stiffness_contrast_is_certified_and_matches_the_closed_form(solver):
-    """Issue 26: the rotor's shaft (E x 1e4 of steel) is 1.2e8 times stiffer than its bearings
-    (1e4 N/m; 3 E I / L^3 against k): certified, not refused, and within 1e-6 of the rigid
-    rotor's closed form (the shaft's own flexibility is ~1e-8 of it)."""
-    params = {**ROTOR_DEFAULTS, "radial_n_m": 1e4}
+@pytest.mark.parametrize(("radial_n_m", "contrast"), [(1e4, 1e8), (1e2, 1e10)])
+def test_a_large_stiffness_contrast_is_certified_and_matches_the_closed_form(
+    solver, radial_n_m, contrast
+):
+    """Issue 26: the rotor's shaft (E x 1e4 of steel) is 1.2e8 (1.2e10) times stiffer than its
+    bearings (1e4, 1e2 N/m; 3 E I / L^3 against k): certified, not refused, and within 1e-9
+    of the rigid rotor's closed form, which holds the shaft's flexibility in series. In the
+    shaft's nodal coordinates the rocking modes lost 1e-7 (1e-5) to the cancellation of its
+    stiffness in a rigid motion; the floating frame (eq. Y.3) keeps them to 1e-13."""
+    params = {**ROTOR_DEFAULTS, "radial_n_m": radial_n_m}
     shaft = 3 * params["youngs_modulus_pa"] * np.pi * ROTOR_SHAFT_RADIUS_M**4 / 4
-    assert shaft / ROTOR_HALF_SPAN_M**3 / params["radial_n_m"] > 1e8
+    assert shaft / ROTOR_HALF_SPAN_M**3 / params["radial_n_m"] > contrast
     (modes,) = sweep_modes(
         rigid_rotor_system(**params), [SPIN_RAD_S], 5, solver=solver, n_workers=1
     )
     assert certification_failures(modes) == []
     expected = rotor_closed_form_hz(params)
-    np.testing.assert_allclose(modes.frequencies_hz, expected, rtol=1e-6)
+    np.testing.assert_allclose(modes.frequencies_hz, expected, rtol=CLOSED_FORM_ACCURACY)

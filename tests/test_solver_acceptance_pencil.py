@@ -135,15 +135,28 @@ def test_residual_is_the_scaled_relative_residual(small):
         for j, l in enumerate(lam)
     ]
     assert np.allclose(small.residual(w, lam, x), expected, rtol=1e-12)
-    # an exact eigenpair of the independent QZ has a residual at rounding level
-    mass, damping, stiffness = (full(a) for a in small.at(w))
+    # an exact eigenpair of the independent QZ (on the pencil scaled by the test's own
+    # weights, so that its backward error is relative to the scaled entries) has a residual
+    # at rounding level
+    scale = 1.0 / weights
+    mass, damping, stiffness = (scale[:, None] * full(a) * scale[None, :] for a in small.at(w))
     n = small.n_dofs
     vals, vecs = sla.eig(
         np.block([[np.zeros((n, n)), np.eye(n)], [-stiffness, -damping]]),
         sla.block_diag(np.eye(n), mass),
     )
     i = int(np.argmin(np.where(vals.imag > 1, np.abs(vals), np.inf)))
-    assert small.residual(w, vals[[i]], vecs[:n, [i]])[0] < 1e-8  # QZ's backward error
+    lam_i, x_i = vals[i], vecs[:n, i]
+    for _ in range(2):  # inverse iteration with a Newton step: an eigenpair to rounding
+        p_lam = lam_i**2 * mass + lam_i * damping + stiffness
+        dp = 2 * lam_i * mass + damping
+        x_i = np.linalg.solve(p_lam, dp @ x_i)
+        x_i /= np.linalg.norm(x_i)
+        lam_i -= (x_i.conj() @ (lam_i**2 * mass + lam_i * damping + stiffness) @ x_i) / (
+            x_i.conj() @ dp @ x_i
+        )
+    shape = scale[:, None] * x_i[:, None]
+    assert small.residual(w, np.array([lam_i]), shape)[0] < 1e-8
 
 
 def test_is_conservative_false_with_damping_or_a_non_symmetric_bearing():

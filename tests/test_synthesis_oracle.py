@@ -9,6 +9,7 @@ import pytest
 import scipy.sparse as sp
 
 from factories import HDD_EXAMPLE, point_rotor
+from oracles.floating_frame import frame_matrix, free_beams
 from spindyn.dofs import RIGID_NODE, DofRef
 from spindyn.model import load_model
 from spindyn.synthesis import congruence, fix_node, synthesize, tie_nodes
@@ -46,9 +47,13 @@ def reference_transformation(substructures, ties, fixed):
 
 
 def assert_matches_reference(substructures, ties, fixed):
+    """T0 of eq. Y.1 as the reference builds it, T = T0 S with every free beam's floating
+    frame (eq. Y.3, tests/oracles/floating_frame.py), the matrices T^T blockdiag(A_s) T."""
     system = synthesize(substructures, ties, fixed)
-    t, representatives = reference_transformation(substructures, ties, fixed)
-    np.testing.assert_array_equal(system.transformation.toarray(), t)
+    t0, representatives = reference_transformation(substructures, ties, fixed)
+    np.testing.assert_array_equal(system.naming.toarray(), t0)
+    t = t0 @ frame_matrix(system).toarray()
+    np.testing.assert_allclose(system.transformation.toarray(), t, rtol=1e-14, atol=1e-18)
     for name in FIELDS:
         stacked = sp.block_diag([getattr(s, name) for s in substructures]).toarray()
         expected = t.T @ stacked @ t
@@ -69,6 +74,7 @@ def test_example_model_matches_the_reference_construction():
     parts = model.build_parts()
     assert parts.ties and parts.fixed
     system = assert_matches_reference(parts.substructures, parts.ties, parts.fixed)
+    assert free_beams(system) == ["hub"]
     for ref in list(system.dofs)[::17]:
         assert system.coordinate(ref.part, ref.node, ref.kind) == system.dof_index.of(
             ref.part, ref.node, ref.kind

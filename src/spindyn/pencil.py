@@ -31,6 +31,9 @@ from numpy.typing import ArrayLike, NDArray
 JACOBI_SHIFT_RAD_S = np.pi
 """sigma in the Jacobi weights w = sqrt(|diag K0| + sigma^2 diag M) (eq. S.10) [rad/s]."""
 
+JACOBI_FLOOR = 1e-30
+"""No squared Jacobi weight below this fraction of the largest (eq. S.10)."""
+
 SYMMETRY_TOLERANCE = 1e-13
 """A matrix is symmetric (skew) if |A -/+ A^T| <= this fraction of max |A| entry by entry."""
 
@@ -74,9 +77,32 @@ def jacobi_weights(
 ) -> NDArray[np.float64]:
     """w = sqrt(|diag K| + sigma^2 diag M), sigma = pi rad/s: the scaling that gives every
     coordinate a stiffness ~1 (eq. S.10), at least 1e-30 of the largest squared."""
-    diag = np.abs(np.real(stiffness_diagonal)) + JACOBI_SHIFT_RAD_S**2 * np.real(mass_diagonal)
-    floor = 1e-300 if not np.any(diag > 0) else 1e-30 * float(diag.max())
+    diag = _weight_squares(stiffness_diagonal, mass_diagonal)
+    floor = 1e-300 if not np.any(diag > 0) else JACOBI_FLOOR * float(diag.max())
     return np.sqrt(np.maximum(diag, floor))
+
+
+def jacobi_span(
+    stiffness_diagonal: NDArray[Any], mass_diagonal: NDArray[Any]
+) -> tuple[float, int, int]:
+    """max / min of the positive squared Jacobi weights (eq. S.10), and the coordinates of the
+    largest and the smallest: above 1 / JACOBI_FLOOR the floor replaces some coordinate's own
+    weight, and its stiffness and mass are lost below the others' rounding."""
+    diag = _weight_squares(stiffness_diagonal, mass_diagonal)
+    positive = np.flatnonzero(diag > 0)
+    if not positive.size:
+        return 1.0, 0, 0
+    top = int(positive[np.argmax(diag[positive])])
+    low = int(positive[np.argmin(diag[positive])])
+    return float(diag[top] / diag[low]), top, low
+
+
+def _weight_squares(
+    stiffness_diagonal: NDArray[Any], mass_diagonal: NDArray[Any]
+) -> NDArray[np.float64]:
+    return np.asarray(
+        np.abs(np.real(stiffness_diagonal)) + JACOBI_SHIFT_RAD_S**2 * np.real(mass_diagonal)
+    )
 
 
 def _finite(a: Matrix) -> bool:

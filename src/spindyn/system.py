@@ -22,10 +22,15 @@ class SpinningSystem(ParametricPencil):
 
     The pencil (M, C, G1, K0, K2, speed terms) is ``ParametricPencil``'s (eq. S.2);
     ``transformation`` T maps q to the stacked substructure DOFs x = T q (docs/theory.md,
-    eq. Y.1); ``offsets[i]`` is the first row of substructure i in x.
+    eqs. Y.1, Y.3): T = T0 S, T0 the ties and S a free beam's floating frame;
+    ``offsets[i]`` is the first row of substructure i in x.
     """
 
     transformation: sp.csr_matrix
+    ties: sp.csr_matrix | None = None
+    """The compatibility part T0 of T = T0 S (eq. Y.3): ones where a substructure DOF names a
+    coordinate (a free beam's are its deformation, its first node's its rigid motion); None
+    if T = T0. ``dof_index``, ``dof_coordinates`` and ``coordinate`` read it."""
     substructures: tuple[Substructure, ...]
     offsets: tuple[int, ...]
     dofs: Sequence[DofRef]
@@ -34,11 +39,16 @@ class SpinningSystem(ParametricPencil):
     """What solvers make from the system on first use (``spindyn.infra.memo.remember``): its
     harmonic decomposition."""
 
+    @property
+    def naming(self) -> sp.csr_matrix:
+        """T0: which coordinate each substructure DOF names (``ties``, else T)."""
+        return self.transformation if self.ties is None else self.ties
+
     @cached_property
     def dof_index(self) -> GlobalDofIndex:
         """The coordinates by name (``dof_index.of(part, node, kind)``), every substructure
         DOF answering with the coordinate it is tied to."""
-        t = self.transformation.tocoo()
+        t = self.naming.tocoo()
         every = []
         for sub, off in zip(self.substructures, self.offsets, strict=True):
             rows = (t.row >= off) & (t.row < off + sub.n_dofs)
@@ -50,9 +60,10 @@ class SpinningSystem(ParametricPencil):
 
     @cached_property
     def dof_coordinates(self) -> NDArray[np.int64]:
-        """For every stacked substructure DOF x_i (eq. Y.1) the coordinate j with x_i = q_j
-        (row i of T is e_j^T, a tie or a free DOF), -1 if x_i is fixed or a combination."""
-        t = self.transformation.tocsr()
+        """For every stacked substructure DOF x_i (eq. Y.1) the coordinate j it names (row i
+        of T0 is e_j^T: x_i = q_j, or for a framed beam's node, q_j its deformation there, eq.
+        Y.3), -1 if x_i is fixed or a combination."""
+        t = self.naming.tocsr()
         single = np.diff(t.indptr) == 1
         out = np.full(t.shape[0], -1, dtype=np.int64)
         first = t.indptr[:-1][single]

@@ -91,7 +91,7 @@ def head_free_system(system: SpinningSystem) -> tuple[SpinningSystem, NDArray[np
 
 
 def _head_free_system(system: SpinningSystem) -> tuple[SpinningSystem, NDArray[np.int64]]:
-    t = system.transformation.tocsr()
+    t = system.naming.tocsr()
     keep, refs_rows = [], []
     for sub, off in zip(system.substructures, system.offsets, strict=True):
         if isinstance(sub, HeadSubstructure):

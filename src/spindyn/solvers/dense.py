@@ -110,9 +110,12 @@ def refine_modes(
             pencil = lam[k] ** 2 * mass + lam[k] * velocity + stiffness
             derivative = 2.0 * lam[k] * mass + velocity
             try:
-                with warnings.catch_warnings():  # near-singular P(lambda) is the point here
+                # near-singular P(lambda) is the point here: an LU without the condition
+                # estimate (sla.solve warns from it, and warning filters are not thread-safe)
+                with warnings.catch_warnings():
                     warnings.simplefilter("ignore", sla.LinAlgWarning)
-                    y = sla.solve(pencil, derivative @ x[:, k], check_finite=False)
+                    factor = sla.lu_factor(pencil, check_finite=False)
+                y = sla.lu_solve(factor, derivative @ x[:, k], check_finite=False)
             except (sla.LinAlgError, ValueError):
                 break
             if not np.all(np.isfinite(y)) or not np.any(y):

@@ -27,6 +27,7 @@ from spindyn.infra.errors import ModelError, SolverError
 from spindyn.infra.processes import worker_pool
 from spindyn.infra.units import rad_s_to_rpm
 from spindyn.modeset import Attempt, ModeSet
+from spindyn.pencil import JACOBI_FLOOR, jacobi_span
 from spindyn.solvers import registry
 from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.checks import EIGENVALUE_TOLERANCE, agreement, certify, stiff_part
@@ -187,6 +188,16 @@ def _check_finite(system: SpinningSystem, speeds: list[float]) -> None:
     bad = next((w for w in speeds if not system.coefficients_are_finite_at(w)), None)
     if bad is not None:
         raise SolverError(f"a bearing coefficient is not finite at {rad_s_to_rpm(bad):.6g} rpm")
+    span, top, low = jacobi_span(system.stiffness.diagonal(), system.mass.diagonal())
+    if span > 1.0 / JACOBI_FLOOR:
+        where = f"{rad_s_to_rpm(min(speeds)):.6g} ... {rad_s_to_rpm(max(speeds)):.6g} rpm"
+        raise SolverError(
+            f"no solver path can solve the modes at {where}: the diagonal stiffness and mass "
+            f"of '{system.dofs[top]}' are {span:.1g} times those of '{system.dofs[low]}' "
+            f"(> {1 / JACOBI_FLOOR:g}), more than double precision holds in one model; fix: "
+            "make the stiff part less stiff (E x 1e4 of its support's is rigid enough) or the "
+            "heavy part lighter"
+        )
     for w in sorted({min(speeds), max(speeds)}) if speeds else []:
         if not system.is_finite_at(w):
             raise SolverError(
