@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -356,22 +357,40 @@ def left_eigenvectors(
 ) -> NDArray[np.complex128]:
     """Left eigenvectors y_k, y^H P(lambda_k) = 0, scaled to y^H (2 lambda M + D) x = 1
     (eqs. X.3, S.29), by two steps of inverse iteration on P(lambda_k)^H from a shifted start
-    (the LU of the nearly singular P^H amplifies the null direction by ~1/eps)."""
+    (the LU of the nearly singular P^H amplifies the null direction by ~1/eps). M, D and K are
+    laid on one sparsity pattern once, so that each mode's P(lambda) is a sum of three
+    vectors."""
     mass, damping, stiffness = system.at(spin_speed_rad_s)
     lam = np.asarray(eigenvalues, dtype=complex)
     x = np.asarray(shapes, dtype=complex)
+    n = x.shape[0]
+    pattern = sp.csc_matrix(abs(mass) + abs(damping) + abs(stiffness) + sp.identity(n))
+    pattern.sort_indices()
+    m, d, k, eye = (_on_pattern(pattern, a) for a in (mass, damping, stiffness, sp.identity(n)))
+    top_m, top_k = float(np.abs(m).max(initial=0.0)), float(np.abs(k).max(initial=0.0))
     rng = np.random.default_rng(0)
     out = np.empty_like(x)
-    for k, l in enumerate(lam):
-        p_h = sp.csc_matrix(l**2 * mass + l * damping + stiffness).conj().T
-        shift = 1e-10 * (abs(l) ** 2 * abs(mass).max() + abs(stiffness).max())
-        lu = spla.splu(sp.csc_matrix(p_h + shift * sp.identity(p_h.shape[0])))
-        y = rng.standard_normal(x.shape[0]) + 0j
+    for j, l in enumerate(lam):
+        shift = 1e-10 * (abs(l) ** 2 * top_m + top_k)
+        values = l**2 * m + l * d + k + shift * eye
+        lu = spla.splu(sp.csc_matrix((values, pattern.indices, pattern.indptr), shape=(n, n)))
+        y = rng.standard_normal(n) + 0j
         for _ in range(2):
-            y = lu.solve(y)
+            y = lu.solve(y, trans="H")
             y = y / np.linalg.norm(y)
-        scale = np.conj(y) @ (2 * l * (mass @ x[:, k]) + damping @ x[:, k])
-        out[:, k] = y / np.conj(scale)
+        scale = np.conj(y) @ (2 * l * (mass @ x[:, j]) + damping @ x[:, j])
+        out[:, j] = y / np.conj(scale)
+    return out
+
+
+def _on_pattern(pattern: sp.csc_matrix, a: Any) -> NDArray[np.float64]:
+    """The entries of ``a`` at the positions of ``pattern``'s stored entries (sorted CSC)."""
+    n = pattern.shape[0]
+    columns = np.repeat(np.arange(n), np.diff(pattern.indptr))
+    keys = columns * n + pattern.indices
+    a = sp.coo_matrix(a)
+    out = np.zeros(len(keys), dtype=np.result_type(a.dtype, float))
+    np.add.at(out, np.searchsorted(keys, a.col.astype(np.int64) * n + a.row), a.data)
     return out
 
 
