@@ -75,13 +75,19 @@ def synthesize(
     frames = floating_frames(substructures, offsets, transformation)
     framed = {f.part for f in frames}
     shift = frame_shift(frames, transformation.shape[1])
+    if shift is not None:
+        moved = np.flatnonzero(np.diff(shift.indptr))
+        shift_rows = sp.csr_matrix(shift[moved])
 
     def in_frames(a: sp.csr_matrix) -> sp.csr_matrix:
-        """S^T A S with S = I + E (eq. Y.3), E touching the framed beams' coordinates only."""
-        if shift is None:
+        """S^T A S with S = I + E (eq. Y.3): E's rows are the framed beams' deformation
+        coordinates ``moved`` alone, so only A's rows and columns there take part."""
+        if shift is None or a.nnz == 0:
             return a
-        a_e = sp.csr_matrix(a @ shift)
-        return _canonical_block(a + a_e + shift.T @ a + shift.T @ a_e)
+        a = sp.csr_matrix(a)
+        a_e = sp.csr_matrix(a[:, moved] @ shift_rows)
+        e_a = sp.csr_matrix(shift_rows.T @ a[moved])
+        return _canonical_block(a + (a_e + e_a + shift_rows.T @ a_e[moved]))
 
     def reduce(field_name: str) -> sp.csr_matrix:
         if field_name != "stiffness" or not framed:
