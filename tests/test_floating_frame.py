@@ -24,11 +24,11 @@ from oracles.floating_frame import floating_frame_eigenvalues
 from solver_acceptance import certification_failures
 from spindyn import cli
 from spindyn.elements.materials import Material
+from spindyn.floating_frame import floating_frames, frame_shift
 from spindyn.infra.units import rpm_to_rad_s
 from spindyn.model.build import load_model
 from spindyn.solvers.sweep import sweep_modes
 from spindyn.substructures.beam import BeamSection, build_beam
-from spindyn.synthesis import floating_frames, frame_shift
 
 EPS = float(np.finfo(float).eps)
 AGREEMENT = 1e-9

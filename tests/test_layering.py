@@ -88,7 +88,7 @@ LAYERS: tuple[frozenset[str], ...] = tuple(
         {"elements", "fluid_film", "dofs", "assembly"},
         {"pencil", "modeset"},
         {"superelements"},
-        {"substructures", "synthesis", "system"},
+        {"substructures", "floating_frame", "synthesis", "system"},
         {"model"},
         {"solvers"},
         {"results"},

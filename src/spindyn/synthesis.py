@@ -18,11 +18,11 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 from scipy.sparse.csgraph import connected_components
 
-from spindyn.dofs import INTERFACE_KINDS, LATERAL_KINDS, DofRef, DofSequence
+from spindyn.dofs import INTERFACE_KINDS, DofRef, DofSequence
+from spindyn.floating_frame import by_part, floating_frames, frame_shift
 from spindyn.infra.errors import ModelError
 from spindyn.pencil import SpeedTerm
 from spindyn.substructures.base import Substructure, Tie, tie_nodes
-from spindyn.substructures.beam import BeamSubstructure
 from spindyn.system import SpinningSystem
 
 __all__ = [
@@ -96,7 +96,7 @@ def synthesize(
         rest = [zero[i] if s.name in framed else s.stiffness for i, s in enumerate(substructures)]
         own = [
             f.deformation_stiffness if f is not None else zero[i]
-            for i, f in enumerate(_by_part(substructures, frames))
+            for i, f in enumerate(by_part(substructures, frames))
         ]
         return _canonical_block(in_frames(reduce_blocks(rest)) + reduce_blocks(own))
 
@@ -124,100 +124,6 @@ def synthesize(
         offsets=tuple(int(o) for o in offsets[:-1]),
         dofs=DofSequence(tuple(s.dofs for s in substructures), offsets, representatives),
     )
-
-
-@dataclass(frozen=True)
-class FloatingFrame:
-    """A free beam in floating-frame coordinates (docs/theory.md, eq. Y.3): its first node's
-    lateral coordinates carry the beam's rigid motion, every other node's its deformation
-    from it.
-
-    part : the beam. arms_m : (n_nodes,) each node's distance from the first [m], the sum of
-    the element lengths. coordinates : (n_nodes, 4) the coordinates of (u, v, theta_x,
-    theta_y) at every node. deformation_stiffness : the beam's K0 with the first node's
-    lateral rows and columns removed, the beam's stiffness in these coordinates (K0 R = 0).
-    """
-
-    part: str
-    arms_m: NDArray[np.float64]
-    coordinates: NDArray[np.int64]
-    deformation_stiffness: sp.csr_matrix
-
-
-def floating_frames(
-    substructures: Sequence[Substructure], offsets: NDArray[np.int64], ties: sp.csr_matrix
-) -> list[FloatingFrame]:
-    """The beams that float (eq. Y.3): every lateral DOF free, in a coordinate of its own
-    that no other beam's DOF shares (a beam clamped or tied to another beam keeps its
-    coordinates)."""
-    t = sp.csr_matrix(ties)
-    count = np.diff(t.indptr)
-    coordinate = np.full(t.shape[0], -1, dtype=np.int64)
-    coordinate[count == 1] = t.indices[t.indptr[:-1][count == 1]]
-    beam_rows = [
-        (sub, int(off) + np.arange(sub.n_dofs))
-        for sub, off in zip(substructures, offsets, strict=False)
-        if isinstance(sub, BeamSubstructure)
-    ]
-    frames = []
-    for sub, rows in beam_rows:
-        lateral = rows[np.isin(np.asarray(sub.dofs.kinds), LATERAL_KINDS)]
-        mine = coordinate[lateral]
-        others = np.concatenate(
-            [coordinate[r] for s, r in beam_rows if s is not sub] + [np.zeros(0, np.int64)]
-        )
-        if np.any(mine < 0) or len(np.unique(mine)) < len(mine) or np.isin(mine, others).any():
-            continue
-        coords = np.array(
-            [
-                [coordinate[rows[sub.dofs.index(node, k)]] for k in LATERAL_KINDS]
-                for node in range(sub.n_nodes)
-            ]
-        )
-        keep = np.ones(sub.n_dofs)
-        keep[sub.dofs.indices(kind=LATERAL_KINDS, node=0)] = 0.0
-        mask = sp.diags(keep)
-        frames.append(
-            FloatingFrame(
-                part=sub.name,
-                arms_m=np.concatenate([[0.0], np.cumsum(np.diff(sub.node_z_m))]),
-                coordinates=coords,
-                deformation_stiffness=sp.csr_matrix(mask @ sub.stiffness @ mask),
-            )
-        )
-    return frames
-
-
-def frame_shift(frames: Sequence[FloatingFrame], n: int) -> sp.csr_matrix | None:
-    """E of S = I + E (eq. Y.3): at node i of a framed beam, u_i = d + u_0 + a_i theta_y0,
-    v_i = d + v_0 - a_i theta_x0, theta_i = d + theta_0 (a_i its arm); None without frames."""
-    if not frames:
-        return None
-    rows, cols, vals = [], [], []
-    u, v, tx, ty = range(4)
-    for f in frames:
-        first = f.coordinates[0]
-        for node in range(1, len(f.arms_m)):
-            own, arm = f.coordinates[node], float(f.arms_m[node])
-            for kind, target, factor in (
-                (u, u, 1.0),
-                (u, ty, arm),
-                (v, v, 1.0),
-                (v, tx, -arm),
-                (tx, tx, 1.0),
-                (ty, ty, 1.0),
-            ):
-                rows.append(own[kind])
-                cols.append(first[target])
-                vals.append(factor)
-    return sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
-
-
-def _by_part(
-    substructures: Sequence[Substructure], frames: Sequence[FloatingFrame]
-) -> list[FloatingFrame | None]:
-    found = {f.part: f for f in frames}
-    return [found.get(s.name) for s in substructures]
 
 
 class _DofLocator:
