@@ -199,6 +199,10 @@ def transform(
     cyclic = np.zeros(n, dtype=bool)
     for disk in disks:
         cyclic[disk.coordinates.ravel()] = True
+    rows_of = np.repeat(np.arange(n), np.diff(mat.indptr))
+    if not np.any(cyclic[rows_of] | cyclic[mat.indices]):  # Q is the identity off the disks
+        r, c, v, error2 = _dropped(rows_of, mat.indices, mat.data, scale)
+        return sp.csr_matrix((v, (r, c)), shape=(n, n)), float(np.sqrt(error2))
     other = np.flatnonzero(~cyclic)
     other_rows = mat[other]
     sub = other_rows[:, other].tocoo()
