@@ -373,7 +373,10 @@ def left_eigenvectors(
     for j, l in enumerate(lam):
         shift = 1e-10 * (abs(l) ** 2 * top_m + top_k)
         values = l**2 * m + l * d + k + shift * eye
-        lu = spla.splu(sp.csc_matrix((values, pattern.indices, pattern.indptr), shape=(n, n)))
+        lu = spla.splu(
+            sp.csc_matrix((values, pattern.indices, pattern.indptr), shape=(n, n)),
+            permc_spec="MMD_AT_PLUS_A",  # a (nearly) symmetric pattern: less fill than COLAMD
+        )
         y = rng.standard_normal(n) + 0j
         for _ in range(2):
             y = lu.solve(y, trans="H")
