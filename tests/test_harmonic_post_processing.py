@@ -217,7 +217,7 @@ def test_a_large_isotropic_lateral_block_has_its_whirl_half_and_its_modes(monkey
         lam_half = 1j * omega
         with monkeypatch.context() as patch:  # the whole block, dense (eq. S.7)
             patch.setattr(cyclic_blocks, "DENSE_BLOCK_MAX_DOFS", 10**4)
-            lam_whole, _, _ = block_modes(whole, w, 20)
+            lam_whole, _, _, _ = block_modes(whole, w, 20)
         # both within the model's certified accuracy of these modes (eq. S.28): stiff
         # bearings make it ~1e-6 for the lateral modes
         f_half, f_whole = lam_half.imag / (2 * np.pi), lam_whole.imag / (2 * np.pi)

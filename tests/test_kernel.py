@@ -5,6 +5,7 @@ linearisation, computed here with NumPy's general eigensolver."""
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 import pytest
 
 from factories import closed_form_tilt_whirl_rad_s
@@ -109,6 +110,31 @@ def test_the_inverted_state_matrix_gives_every_eigenvalue_of_a_damped_problem():
     reference = _companion_frequencies(mass, velocity, stiffness)
     upper = lam[lam.imag > 0]
     np.testing.assert_allclose(np.sort_complex(upper), np.sort_complex(reference), rtol=1e-10)
+
+
+def test_the_left_eigenvectors_of_a_damped_problem_annihilate_the_pencil():
+    """y of ``quadratic_triples`` (eq. S.29): y^H P(lambda) = 0 to rounding, against scipy's
+    left eigenvectors of the companion pencil of P^H (QZ, not the kernel's inverted form), up
+    to a factor: the same one-dimensional left eigenspace."""
+    mass, gyro, stiffness = _random_gyroscopic(5, 7)
+    rng = np.random.default_rng(2)
+    c = rng.standard_normal((5, 5))
+    velocity = gyro + 0.1 * c @ c.T
+    stiffness = stiffness + 0.3 * rng.standard_normal((5, 5))  # a cross-coupled K
+    lam, x, y = kernel.quadratic_triples(mass, velocity, stiffness)
+    n = len(mass)
+    for j in np.flatnonzero(np.isfinite(lam) & (lam.imag > 0)):
+        p = lam[j] ** 2 * mass + lam[j] * velocity + stiffness
+        scale = np.abs(p).max() * np.linalg.norm(y[:, j])
+        assert np.linalg.norm(y[:, j].conj() @ p) <= 1e-12 * scale
+        # P(lambda)^H z = 0 by QZ on the companion form of the conjugate pencil
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-stiffness.T, -velocity.T]])
+        b = sla.block_diag(np.eye(n), mass.T)
+        mu, vectors = sla.eig(a, b)
+        k = int(np.argmin(np.abs(mu - lam[j].conj())))
+        z = vectors[:n, k]
+        cos = abs(np.vdot(z, y[:, j])) / np.linalg.norm(z) / np.linalg.norm(y[:, j])
+        assert cos > 1 - 1e-10
 
 
 def test_the_rayleigh_quotient_puts_a_conservative_eigenvalue_exactly_on_the_axis():

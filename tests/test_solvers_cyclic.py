@@ -416,7 +416,7 @@ def test_batched_small_blocks_match_companion_qr(paper_system):
         modes = cyclic_blocks.solve_small_blocks(dec, small, spin, 30)
         assert set(modes) == set(small)
         for i in small:
-            lam, shapes, _ = modes[i]
+            lam, shapes, _, _ = modes[i]
             ref = _state_space_frequencies(dec.blocks[i], spin)
             np.testing.assert_allclose(lam.imag, ref[: len(lam)], rtol=1e-9)
             mass, _, gyro, k0, k2 = (x.toarray() for x in dec.blocks[i].pencil.fixed_parts)

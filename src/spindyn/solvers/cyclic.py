@@ -159,9 +159,10 @@ def solve_blocks(
             block = dec.blocks[t]
             half = disk_whirl_half(dec, t) if block.disk >= 0 and block.conservative else None
             solved.append((t, block_modes(block, spin_speed_rad_s, n_modes, half, whole_half)))
-        for u, (lam, shapes, phi) in solved:
+        for u, modes in solved:
+            lam, phi = modes[0], modes[2]
             for b in members[u]:
-                found.append(Found(b, u, (lam, shapes, phi)))
+                found.append(Found(b, u, modes))
                 frequencies.extend((lam.imag / (2.0 * np.pi)).tolist())
                 n_rigid += phi.shape[1]
     if lateral is not None:
@@ -171,8 +172,8 @@ def solve_blocks(
         cutoff_hz = float(np.partition(np.asarray(frequencies), need - 1)[need - 1])
         k = lateral_certified(lateral, spin_speed_rad_s, ritz, cutoff_hz)
         at = next(j for j, f in enumerate(found) if f.block == lateral.block)
-        lam, shapes, phi = found[at].modes
-        found[at] = replace(found[at], modes=(lam[:k], shapes[:, :k], phi))
+        lam, shapes, phi, _ = found[at].modes
+        found[at] = replace(found[at], modes=(lam[:k], shapes[:, :k], phi, None))
     return found
 
 
@@ -199,11 +200,21 @@ def assemble_modes(
     copies = _twin_copies(found, owner, column, chosen, first) if pencil.is_conservative else None
     solved = chosen if copies is None else chosen[copies[0] == np.arange(len(chosen))]
     shapes = np.zeros((pencil.n_dofs, len(solved)), dtype=complex)
+    left: NDArray[np.complex128] | None = None if copies is not None else np.zeros_like(shapes)
     for i in np.unique(owner[solved]):
         sel = np.flatnonzero(owner[solved] == i)
-        local = found[i].modes[1]
+        local, local_left = found[i].modes[1], found[i].modes[3]
         start = first[found[i].block]
-        shapes[start : start + local.shape[0], sel] = local[:, column[solved[sel]]]
+        rows = slice(start, start + local.shape[0])
+        shapes[rows, sel] = local[:, column[solved[sel]]]
+        if left is None:
+            continue
+        if local_left is not None:
+            left[rows, sel] = local_left[:, column[solved[sel]]]
+        elif dec.blocks[found[i].block].conservative:  # y = x (eq. S.29)
+            left[rows, sel] = local[:, column[solved[sel]]]
+        else:
+            left = None  # a damped block solved without them: checks computes them all
     rigid_shapes = np.zeros((pencil.n_dofs, n_rigid))
     col = 0
     for b, phi in rigid:
@@ -217,6 +228,7 @@ def assemble_modes(
         n_modes if copies is None else None,
         solver="cyclic",
         rigid_shapes=rigid_shapes,
+        left_shapes=left if left is not None and not pencil.is_conservative else None,
     )
     if copies is not None:
         modes = with_twin_copies(modes, lam_all[chosen], *copies)
@@ -280,7 +292,7 @@ def train_lateral_basis(
         for i in picks:
             found = solve_blocks(decomposition, speeds[i], n_modes, None, whole_half=True)
             solved[i] = assemble_modes(system, decomposition, speeds[i], n_modes, found, harmonic)
-            lam, shapes, _ = next(f.modes for f in found if f.block == index)
+            lam, shapes, _, _ = next(f.modes for f in found if f.block == index)
             training.append((lam.imag, shapes, float(solved[i].frequencies_hz[-1])))
     return lateral_basis(decomposition, training), solved
 

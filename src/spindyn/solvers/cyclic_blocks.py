@@ -19,15 +19,21 @@ from spindyn.infra.memo import remember
 from spindyn.modeset import RIGID_BODY_LIMIT_RAD_S
 from spindyn.pencil import ParametricPencil, dense
 from spindyn.solvers.harmonic import SMALL_BLOCK_MAX_DOFS, HarmonicBlock, HarmonicDecomposition
-from spindyn.solvers.kernel import dense_modes, hermitian_modes
+from spindyn.solvers.kernel import damped_modes, dense_modes, hermitian_modes
 from spindyn.solvers.reduced import ReducedBasis, count_below
 from spindyn.solvers.sparse import krylov_modes
 
 DENSE_BLOCK_MAX_DOFS = 400
 """Blocks up to this size are solved densely (eq. S.7 / S.11), larger ones by eqs. S.8-S.9."""
 
-BlockModes = tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.float64]]
-"""(lambda, shapes in SI units (m, k), rigid-body shapes (m, r)) of one block."""
+BlockModes = tuple[
+    NDArray[np.complex128],
+    NDArray[np.complex128],
+    NDArray[np.float64],
+    NDArray[np.complex128] | None,
+]
+"""(lambda, shapes in SI units (m, k), rigid-body shapes (m, r), left shapes (m, k) or None) of
+one block; None: the block is conservative (y = x) or its path gives none."""
 
 
 def _no_rigid(block: HarmonicBlock) -> NDArray[np.float64]:
@@ -72,13 +78,18 @@ def block_modes(
     if block.conservative and half is not None and dense_half:
         whirl = half_modes(half, spin_speed_rad_s, n_modes)
         if whirl is not None and whirl[0][0] >= RIGID_BODY_LIMIT_RAD_S:
-            return (1j * whirl[0]).astype(complex), back @ whirl[1], _no_rigid(block)
+            return (1j * whirl[0]).astype(complex), back @ whirl[1], _no_rigid(block), None
+    left = None
     if block.size <= DENSE_BLOCK_MAX_DOFS:
         m_s, d_s, k_s = (dense(a) for a in scaled.at(spin_speed_rad_s))
-        lam, shapes, rigid = dense_modes(m_s, d_s, k_s, n_modes, block.conservative)
+        if block.conservative:
+            lam, shapes, rigid = dense_modes(m_s, d_s, k_s, n_modes, True)
+        else:  # the left vectors come with the solve (eq. S.29), y = W^-1 y_hat as x
+            lam, shapes, rigid, y = damped_modes(m_s, d_s, k_s, n_modes)
+            left = back @ y[:, :n_modes]
     else:
         lam, shapes, rigid = krylov_modes(scaled, spin_speed_rad_s, n_modes)
-    return lam[:n_modes], back @ shapes[:, :n_modes], back @ rigid
+    return lam[:n_modes], back @ shapes[:, :n_modes], back @ rigid, left
 
 
 def disk_whirl_half(dec: HarmonicDecomposition, index: int) -> ParametricPencil | None:
@@ -188,7 +199,7 @@ def solve_small_blocks(
         x = x / st.weights[:, :, None]
         for j, index in enumerate(members):
             if omega[j, 0] >= RIGID_BODY_LIMIT_RAD_S and np.isfinite(omega[j, -1]):
-                out[index] = (1j * omega[j], x[j], np.zeros((m, 0)))
+                out[index] = (1j * omega[j], x[j], np.zeros((m, 0)), None)
     return out
 
 
@@ -288,7 +299,7 @@ def lateral_ritz(
     signed, y = found
     x = lateral.basis.full.basis @ y
     x[:, signed < 0] = x[:, signed < 0].conj()
-    modes = (1j * np.abs(signed)).astype(complex), block.scaled.basis @ x, _no_rigid(block)
+    modes = (1j * np.abs(signed)).astype(complex), block.scaled.basis @ x, _no_rigid(block), None
     return LateralRitz(signed, y, modes)
 
 

@@ -180,6 +180,28 @@ def quadratic_modes(
     -------
     eigenvalues lambda [1/s] (2m,), inf where mu = 0, and displacement shapes (m, 2m).
     """
+    state, _ = _inverted_state(mass, velocity, stiffness, shift)
+    mu, vectors = sla.eig(state, check_finite=False)
+    return _eigenvalues(mu, shift), vectors[: mass.shape[0]]
+
+
+def quadratic_triples(
+    mass: Array, velocity: Array, stiffness: Array, shift: float = STATE_SHIFT_RAD_S
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.complex128]]:
+    """``quadratic_modes`` with the left eigenvectors y, y^H P(lambda) = 0 (eq. S.29): a left
+    eigenvector u = [u1; u2] of the state matrix of eq. S.11 (u^H S = mu u^H) gives
+    y = Q(sigma)^-H u2, since then y^H (mu^2 Q + mu (D + 2 sigma M) + M) = 0."""
+    state, factor = _inverted_state(mass, velocity, stiffness, shift)
+    mu, left, right = sla.eig(state, left=True, check_finite=False)
+    m = mass.shape[0]
+    y = sla.lu_solve(factor, left[m:], trans=2, check_finite=False)
+    return _eigenvalues(mu, shift), right[:m], y
+
+
+def _inverted_state(
+    mass: Array, velocity: Array, stiffness: Array, shift: float
+) -> tuple[Array, tuple[Array, Array]]:
+    """The state matrix of eq. S.11 and the LU of Q(sigma)."""
     require_finite(mass, velocity, stiffness)
     m = mass.shape[0]
     q = stiffness + shift * velocity + shift**2 * mass
@@ -189,11 +211,15 @@ def quadratic_modes(
     state[m:, :m] = -sla.lu_solve(factor, mass, check_finite=False)
     state[m:, m:] = -sla.lu_solve(factor, velocity + 2.0 * shift * mass, check_finite=False)
     require_finite(state)
-    mu, vectors = sla.eig(state, check_finite=False)
+    return state, factor
+
+
+def _eigenvalues(mu: NDArray[np.complex128], shift: float) -> NDArray[np.complex128]:
+    """lambda = sigma + 1/mu, inf where mu = 0 (eq. S.11)."""
     finite = np.abs(mu) > 0
-    lam = np.full(2 * m, np.inf, dtype=complex)
+    lam = np.full(len(mu), np.inf, dtype=complex)
     lam[finite] = shift + 1.0 / mu[finite]
-    return lam, vectors[:m]
+    return lam
 
 
 def on_axis(
@@ -314,6 +340,31 @@ def dense_modes(
     lam, shapes = lam[upper], shapes[:, upper]
     if conservative:
         lam, _ = rayleigh_on_axis(mass, gyro, stiffness, lam, shapes)
-    keep = np.flatnonzero(np.abs(lam) >= RIGID_BODY_LIMIT_RAD_S)
-    keep = keep[np.argsort(lam[keep].imag, kind="stable")][:n_modes]
+    keep = _lowest(lam, n_modes)
     return lam[keep], shapes[:, keep], rigid
+
+
+def damped_modes(
+    mass: NDArray[np.float64],
+    velocity: NDArray[np.float64],
+    stiffness: NDArray[np.float64],
+    n_modes: int,
+) -> tuple[
+    NDArray[np.complex128], NDArray[np.complex128], NDArray[np.float64], NDArray[np.complex128]
+]:
+    """``dense_modes`` of a non-conservative problem, with the left eigenvectors of its modes
+    (``quadratic_triples``, eq. S.29): (lambda, shapes, rigid-body shapes, left shapes)."""
+    mass = 0.5 * (mass + mass.T)
+    rigid = stiffness_null_space(stiffness, mass)
+    lam, shapes, left = quadratic_triples(mass, velocity, stiffness)
+    keep = _lowest(lam, n_modes)
+    return lam[keep], shapes[:, keep], rigid, left[:, keep]
+
+
+def _lowest(lam: NDArray[np.complex128], n_modes: int) -> NDArray[np.int64]:
+    """The lowest ``n_modes`` oscillatory modes: finite, Im lambda > 0, |lambda| not below
+    the rigid-body limit, by Im lambda."""
+    keep = np.flatnonzero(
+        np.isfinite(lam) & (lam.imag > 0.0) & (np.abs(lam) >= RIGID_BODY_LIMIT_RAD_S)
+    )
+    return keep[np.argsort(lam[keep].imag, kind="stable")][:n_modes]
