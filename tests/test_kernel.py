@@ -5,8 +5,8 @@ linearisation, computed here with NumPy's general eigensolver."""
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg as sla
 import pytest
+import scipy.linalg as sla
 
 from factories import closed_form_tilt_whirl_rad_s
 from spindyn.solvers import kernel
