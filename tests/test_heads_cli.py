@@ -65,6 +65,24 @@ def test_heads_command_writes_the_zones_campbell_and_frf(tmp_path, capsys):
         assert frf["mobility_abs_m_s_n"][i] == pytest.approx(1.0 / 0.2, rel=2e-2)
 
 
+@pytest.mark.parametrize(("argv", "expected"), [([], 600.0), (["--frf-rpm", "300"], 300.0)])
+def test_the_frf_is_taken_at_the_operating_speed(tmp_path, capsys, argv, expected):
+    """``operating_rpm`` of ``[speed_range]`` is where the FRF is taken (not the sweep's first
+    speed); ``--frf-rpm`` overrides it; the JSON says which."""
+    speeds = "[speed_range]\nstart_rpm = 0.0\nstop_rpm = 1000.0\ncount = 3\noperating_rpm = 600.0\n"
+    path = _write(tmp_path, disk_text(2, 16) + HEAD + speeds)
+    out = tmp_path / "out"
+    code = cli.main(
+        ["heads", str(path), "--modes", "6", "--out", str(out), "--frf-max-hz", "800", "--json"]
+        + argv
+    )
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    payload = json.loads(captured.out)
+    assert payload["speed_rpm"] == [0.0, 500.0, 1000.0]
+    assert payload["frf_rpm"] == expected
+
+
 @pytest.mark.parametrize(
     ("text", "argv", "field"),
     [

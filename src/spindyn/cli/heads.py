@@ -36,7 +36,8 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--frf-rpm",
         metavar="R",
-        help="speed of the frequency response [rpm] (default: the sweep's first speed)",
+        help="speed of the frequency response [rpm] (default: the model's [speed_range] "
+        "operating_rpm, else the sweep's first speed)",
     )
     p.add_argument(
         "--frf-max-hz",
@@ -58,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
 
     model = load_model_arg(args)
     speeds = sweep_speeds(args, model)
-    frf_rpm = float(speeds[0])
+    frf_rpm = float(speeds[0]) if model.operating_rpm is None else model.operating_rpm
     if args.frf_rpm is not None:
         one = parse_rpm_range(args.frf_rpm)
         if one.size != 1:
@@ -101,6 +102,7 @@ def run(args: argparse.Namespace) -> int:
             "zones": result.zone_rows(),
             "flutter_band_hz": result.flutter_band_hz,
             "frf_head": frf_head,
+            "frf_rpm": frf_rpm,
             "frf_peaks": [{"label": lab, "freq_hz": f} for lab, f, _ in frf.peaks()],
             "files": files,
         }

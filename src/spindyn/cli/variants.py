@@ -81,7 +81,7 @@ def _add_comparison_arguments(p: Any) -> None:
         default=None,
         metavar="R",
         help="speed of the table of every mode per variant (nearest solved speed; default: the "
-        "last speed)",
+        "model's [speed_range] operating_rpm, else the last speed)",
     )
 
 
@@ -117,6 +117,7 @@ def _run_comparison(args: argparse.Namespace, variants: list[Any], title: str) -
 
     fmax = fmax_hz(args)
     base = load_model_arg(args)
+    operating_rpm = args.operating_rpm if args.operating_rpm is not None else base.operating_rpm
     speeds = sweep_speeds(args, base)
     measured = read_measured_csv(args.measured) if args.measured else None
     with open_outputs(args.out) as outputs:  # checked and created before any solving
@@ -130,11 +131,11 @@ def _run_comparison(args: argparse.Namespace, variants: list[Any], title: str) -
                 n_modes=args.modes,
                 solver=args.solver,
                 base_overrides=list(args.set or []),
-                operating_rpm=args.operating_rpm,
+                operating_rpm=operating_rpm,
                 max_frequency_hz=fmax,
                 progress=update,
             )
-        table = comparison_table(comparison, args.operating_rpm)
+        table = comparison_table(comparison, operating_rpm)
         comparison.save(outputs.temp_for("compare.csv"))
         write_rows_atomic(outputs.temp_for("compare_table.csv"), table, TABLE_COLUMNS)
         ax = plot_comparison(

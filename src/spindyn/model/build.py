@@ -86,6 +86,12 @@ class Model:
         return self.source.stem if self.source is not None else "model"
 
     @property
+    def operating_rpm(self) -> float | None:
+        """``[speed_range]``'s ``operating_rpm`` [rpm], None if the file gives none."""
+        r = self.spec.speed_range
+        return None if r is None else r.operating_rpm
+
+    @property
     def default_speeds_rpm(self) -> NDArray[np.float64] | None:
         """``[speed_range]`` as an array of speeds [rpm]; None if the file has none."""
         r = self.spec.speed_range

@@ -255,6 +255,9 @@ class SpeedRangeSpec(Section):
     start_rpm: NonNegativeFloat
     stop_rpm: NonNegativeFloat
     count: Annotated[int, Field(ge=1, le=10000)]
+    operating_rpm: NonNegativeFloat | None = None
+    """The drive's running speed: where `heads` takes its frequency response and `compare`
+    and `study` their table of modes, unless the command line names another."""
 
     @model_validator(mode="after")
     def _order(self) -> SpeedRangeSpec:
@@ -262,6 +265,13 @@ class SpeedRangeSpec(Section):
             raise ValueError(
                 f"stop_rpm = {self.stop_rpm} is below start_rpm = {self.start_rpm}; "
                 "fix: make stop_rpm >= start_rpm"
+            )
+        if self.operating_rpm is not None and not (
+            self.start_rpm <= self.operating_rpm <= self.stop_rpm
+        ):
+            raise ValueError(
+                f"operating_rpm = {self.operating_rpm} is outside start_rpm ... stop_rpm = "
+                f"{self.start_rpm} ... {self.stop_rpm}; fix: give a speed inside the range"
             )
         return self
 
