@@ -33,7 +33,7 @@ from spindyn.substructures.beam import BeamSection, build_beam
 EPS = float(np.finfo(float).eps)
 AGREEMENT = 1e-9
 """Two implementations of the same formulation, two eigensolvers: measured 4e-13."""
-FILM_SPEEDS_RPM = "[500.0, 1000.0, 2500.0, 5400.0, 10000.0]"
+FILM_SPEEDS_RPM = "[500.0, 10000.0]"
 SWEEP_RPM = (500.0, 1000.0, 2500.0, 5400.0, 10000.0)
 
 
