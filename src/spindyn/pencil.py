@@ -221,6 +221,11 @@ class ParametricPencil:
         """The Jacobi weights of K0 and M (``jacobi_weights``, eq. S.10)."""
         return jacobi_weights(self.stiffness.diagonal(), self.mass.diagonal())
 
+    @cached_property
+    def jacobi_span(self) -> tuple[float, int, int]:
+        """The span of the Jacobi weights of K0 and M and where it lies (``jacobi_span``)."""
+        return jacobi_span(self.stiffness.diagonal(), self.mass.diagonal())
+
     def scaled(self) -> ParametricPencil:
         """The congruent pencil W^-1 P W^-1 in Jacobi-scaled coordinates x_hat = W x
         (eq. S.10): same eigenvalues, every diagonal stiffness ~1; x = ``basis`` x_hat

@@ -27,7 +27,7 @@ from spindyn.infra.errors import ModelError, SolverError
 from spindyn.infra.processes import worker_pool
 from spindyn.infra.units import rad_s_to_rpm
 from spindyn.modeset import Attempt, ModeSet
-from spindyn.pencil import JACOBI_FLOOR, jacobi_span
+from spindyn.pencil import JACOBI_FLOOR
 from spindyn.solvers import registry
 from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.checks import EIGENVALUE_TOLERANCE, agreement, certify, stiff_part
@@ -188,7 +188,7 @@ def _check_finite(system: SpinningSystem, speeds: list[float]) -> None:
     bad = next((w for w in speeds if not system.coefficients_are_finite_at(w)), None)
     if bad is not None:
         raise SolverError(f"a bearing coefficient is not finite at {rad_s_to_rpm(bad):.6g} rpm")
-    span, top, low = jacobi_span(system.stiffness.diagonal(), system.mass.diagonal())
+    span, top, low = system.jacobi_span
     if span > 1.0 / JACOBI_FLOOR:
         where = f"{rad_s_to_rpm(min(speeds)):.6g} ... {rad_s_to_rpm(max(speeds)):.6g} rpm"
         raise SolverError(
