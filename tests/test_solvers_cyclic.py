@@ -16,7 +16,7 @@ from spindyn.dofs import INTERFACE_KINDS, RIGID_NODE
 from spindyn.elements.materials import Material
 from spindyn.infra.errors import SolverError
 from spindyn.model import load_model
-from spindyn.solvers import cyclic, cyclic_blocks, reduced, sweep
+from spindyn.solvers import cyclic, cyclic_blocks, kernel, reduced, sweep
 from spindyn.solvers.cyclic import solve_cyclic
 from spindyn.solvers.dense import solve_state_space
 from spindyn.solvers.harmonic import MATRIX_FIELDS, harmonic_transformation, real_fourier_matrix
@@ -430,15 +430,17 @@ def test_batched_small_blocks_match_companion_qr(paper_system):
 
 
 def test_ldl_inertia_equals_eigenvalue_signs():
-    """The inertia read from zhetrf's 1 x 1 and 2 x 2 pivots (Sylvester's law, eq. S.24)
-    equals the number of negative eigenvalues from eigvalsh, 2 x 2 pivots forced by a zero
-    diagonal."""
+    """The inertia read from zhetrf's / dsytrf's 1 x 1 and 2 x 2 pivots (Sylvester's law, eq.
+    S.24) equals the number of negative eigenvalues from eigvalsh, for complex Hermitian and
+    real symmetric matrices, 2 x 2 pivots forced by a zero diagonal."""
     rng = np.random.default_rng(7)
-    for trial in range(60):
+    for trial in range(120):
         n = int(rng.integers(1, 40))
-        a = rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))
+        a = rng.standard_normal((n, n))
+        if trial < 60:
+            a = a + 1j * rng.standard_normal((n, n))
         a = a + a.conj().T
         if trial % 2 == 0:
             a[np.diag_indices(n)] = 0.0
         expected = int(np.sum(np.linalg.eigvalsh(a) < 0))
-        assert reduced._negative_eigenvalues(a) == expected
+        assert kernel.negative_eigenvalues(a) == expected

@@ -40,6 +40,7 @@ from spindyn.modal.disk_descriptors import disk_mode_descriptor
 from spindyn.modeset import RIGID_BODY_FREQUENCY_HZ, ModeSet
 from spindyn.results import CampbellResult, ModalResult, write_csv_atomic
 from spindyn.solvers.blas import blas_threads
+from spindyn.solvers.kernel import negative_eigenvalues
 from spindyn.substructures.disk import DiskSubstructure
 from spindyn.system import SpinningSystem
 
@@ -66,7 +67,7 @@ ONSET_OFFSET = 1e-5
 """A zone's onset frequency is solved this fraction of the speed past the onset [-]."""
 
 MAX_INERTIA_DOFS = 4000
-"""The inertia of K at the sweep's first speed is counted densely up to this size."""
+"""The inertia of K is counted densely up to this size."""
 
 ZONE_COLUMNS = ("kind", "start_rpm", "end_rpm", "label", "freq_hz", "max_growth_rate_1_s")
 """Columns of heads_zones.csv."""
@@ -213,12 +214,13 @@ def static_eigenpairs(
 
 
 def negative_count(system: SpinningSystem, spin_speed_rad_s: float) -> int:
-    """The number of negative eigenvalues of K(Omega) (dense; the sweep's first speed)."""
+    """The number of negative eigenvalues of K(Omega), by the inertia of its dense LDL^T
+    factorisation (Sylvester's law, ``kernel.negative_eigenvalues``)."""
     if system.n_dofs > MAX_INERTIA_DOFS:
         raise ValueError(f"{system.n_dofs} DOF: the inertia of K is counted densely only")
     w = system.jacobi_weights
     k_hat = system.stiffness_at(spin_speed_rad_s).toarray() / np.outer(w, w)
-    return int(np.sum(sla.eigvalsh(k_hat) < 0.0))
+    return negative_eigenvalues(k_hat)
 
 
 def divergence_zones(

@@ -21,6 +21,7 @@ from collections.abc import Callable
 import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
+from scipy.linalg import lapack
 
 from spindyn.infra.errors import SolverError
 from spindyn.modeset import RIGID_BODY_LIMIT_RAD_S
@@ -255,6 +256,30 @@ def rayleigh_on_axis(
     g = np.imag(np.einsum("ij,ij->j", x.conj(), gyroscopic @ x))
     c = np.real(np.einsum("ij,ij->j", x.conj(), stiffness @ x))
     return on_axis(lam, a, g, c)
+
+
+def negative_eigenvalues(a: Array) -> int:
+    """The number of negative eigenvalues of a real symmetric or complex Hermitian matrix,
+    from the inertia of its Bunch-Kaufman LDL^H factorisation (Sylvester's law; dsytrf or
+    zhetrf, lower): the signs of D's 1 x 1 pivots and of each 2 x 2 pivot's eigenvalues."""
+    factorise = lapack.zhetrf if np.iscomplexobj(a) else lapack.dsytrf
+    lu, ipiv, info = factorise(a, lower=1)
+    if info < 0:
+        raise SolverError(f"LDL^H factorisation: illegal argument {-info}")
+    diag = lu.diagonal().real
+    two = ipiv < 0
+    if not two.any():
+        return int(np.count_nonzero(diag < 0))
+    # 2 x 2 pivots occupy pairs of consecutive negative ipiv entries, paired from the start
+    # of each run of negatives
+    idx = np.arange(len(diag))
+    run_start = np.maximum.accumulate(np.where(two & ~np.r_[False, two[:-1]], idx, 0))
+    first = two & ((idx - run_start) % 2 == 0)
+    i = np.flatnonzero(first)
+    a11, a22, b = diag[i], diag[i + 1], np.abs(lu.diagonal(-1)[i])
+    det = a11 * a22 - b**2
+    neg2 = np.where(det < 0, 1, np.where(a11 + a22 < 0, 2, 0))
+    return int(np.count_nonzero(diag[~two] < 0) + neg2.sum())
 
 
 def stiffness_null_space(

@@ -18,14 +18,13 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import lapack
 
 from spindyn.infra.errors import SolverError
 from spindyn.modeset import ModeSet
 from spindyn.pencil import ParametricPencil, dense
 from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.checks import certify, finalize_modes
-from spindyn.solvers.kernel import dense_modes, hermitian_modes
+from spindyn.solvers.kernel import dense_modes, hermitian_modes, negative_eigenvalues
 from spindyn.solvers.protocol import NotApplicable, Parallelism, Request
 from spindyn.solvers.sparse import KrylovModes, krylov_modes
 from spindyn.system import SpinningSystem
@@ -97,30 +96,8 @@ def count_below(half: ParametricPencil, spin_speed_rad_s: float, omega_c_rad_s: 
     total = 0
     for w in (omega_c_rad_s, -omega_c_rad_s):
         p = stiff - w**2 * mass + 1j * w * gyro
-        total += _negative_eigenvalues(0.5 * (p + p.conj().T))
+        total += negative_eigenvalues(0.5 * (p + p.conj().T))
     return total
-
-
-def _negative_eigenvalues(a: NDArray[np.complex128]) -> int:
-    """Inertia (number of negative eigenvalues) of a Hermitian matrix from its
-    Bunch-Kaufman LDL^H factorisation (zhetrf, lower): 1 x 1 and 2 x 2 pivots of D."""
-    lu, ipiv, info = lapack.zhetrf(a, lower=1)
-    if info < 0:
-        raise SolverError(f"zhetrf: illegal argument {-info}")
-    diag = lu.diagonal().real
-    two = ipiv < 0
-    if not two.any():
-        return int(np.count_nonzero(diag < 0))
-    # 2 x 2 pivots occupy pairs of consecutive negative ipiv entries, paired from the start
-    # of each run of negatives
-    idx = np.arange(len(diag))
-    run_start = np.maximum.accumulate(np.where(two & ~np.r_[False, two[:-1]], idx, 0))
-    first = two & ((idx - run_start) % 2 == 0)
-    i = np.flatnonzero(first)
-    a11, a22, b = diag[i], diag[i + 1], np.abs(lu.diagonal(-1)[i])
-    det = a11 * a22 - b**2
-    neg2 = np.where(det < 0, 1, np.where(a11 + a22 < 0, 2, 0))
-    return int(np.count_nonzero(diag[~two] < 0) + neg2.sum())
 
 
 GUARD_MODES = 6
