@@ -55,7 +55,7 @@ def test_frequencies_and_growth_rates_match_the_spinning_plate(rpm: float) -> No
     # a fine mesh: a backward wave near its critical speed is f_r - n f_spin, a small
     # difference of two large frequencies (docs/theory.md E.7: the 8 x 48 mesh's f_r ~1e-4)
     system = model(disk_text(8, 48) + HEAD).build_system()
-    modes = HeadSweep(system, [rpm], 8).at(rpm)
+    modes = HeadSweep(system, 8).at(rpm)
     assert modes.attempts[-1].accepted
     lam = modes.eigenvalues[~modes.is_rigid_body]
     ref = _matched(lam, loaded_modes(PLATE, LOAD, rpm * math.pi / 30, **TRUNCATION).eigenvalues)

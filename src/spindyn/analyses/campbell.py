@@ -10,7 +10,7 @@ import contextlib
 import functools
 from array import array
 from collections import Counter
-from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -28,6 +28,7 @@ from spindyn.modal.tracking import ModeTracker
 from spindyn.modeset import ModeSet
 from spindyn.results import CampbellResult, CsvStream, ModalResult, ModeLabel
 from spindyn.solvers.harmonic_modes import block_of_rows, full_modes, mass_and_gyroscopic
+from spindyn.solvers.protocol import Solver
 from spindyn.solvers.sweep import iter_sweep_modes, shape_bytes
 from spindyn.system import SpinningSystem
 
@@ -174,11 +175,6 @@ def solve_named_modes(
         return list(stream)
 
 
-Sweep = Callable[[SpinningSystem, list[float], int], Iterable[ModeSet]]
-"""sweep(system, speeds [rad/s], n_modes): certified ModeSets in the order of the speeds, from
-a path outside the solver registry (``spindyn.analyses.heads_reduced.sweep_head_modes``)."""
-
-
 def _resolved_stream(
     system: SpinningSystem,
     spin_speeds_rpm: Sequence[float],
@@ -189,15 +185,11 @@ def _resolved_stream(
     finish: Callable[[ModeSet], Any] | None = None,
     harmonic_shapes: bool = False,
     n_accurate: int | None = None,
-    sweep: Sweep | None = None,
+    first_paths: Sequence[Solver] = (),
 ) -> Generator[Any, None, None]:
-    """The streamed sweep (``iter_sweep_modes``, or ``sweep`` if given) with each speed's
-    degenerate clusters resolved by the solver's workers (eq. N.3), or ``finish`` applied
-    there instead; ``harmonic_shapes`` and ``n_accurate`` as there."""
-    if sweep is not None:
-        done = functools.partial(_resolved, system) if finish is None else finish
-        found = sweep(system, list(rpm_to_rad_s(spin_speeds_rpm)), n_modes)
-        return (done(modes) for modes in found)
+    """The streamed sweep (``iter_sweep_modes``) with each speed's degenerate clusters
+    resolved by the solver's workers (eq. N.3), or ``finish`` applied there instead;
+    ``harmonic_shapes``, ``n_accurate`` and ``first_paths`` (its ``first``) as there."""
     return iter_sweep_modes(
         system,
         list(rpm_to_rad_s(spin_speeds_rpm)),
@@ -208,6 +200,7 @@ def _resolved_stream(
         finish=functools.partial(_resolved, system) if finish is None else finish,
         harmonic_shapes=harmonic_shapes,
         n_accurate=n_accurate,
+        first=first_paths,
     )
 
 
@@ -248,7 +241,7 @@ def _streamed_batches(
     reported: Callable[[ModeSet], NDArray[np.int64]],
     keep_mass_shapes: bool = True,
     n_accurate: int | None = None,
-    sweep: Sweep | None = None,
+    first_paths: Sequence[Solver] = (),
 ) -> Iterator[list[_Named]]:
     """Every speed's ``_Named`` modes in order (resolved and named by the solver's workers),
     in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes (one
@@ -270,7 +263,7 @@ def _streamed_batches(
         finish,
         True,
         n_accurate,
-        sweep,
+        first_paths,
     )
     with contextlib.closing(stream):
         batch: list[_Named] = []
@@ -358,7 +351,7 @@ def campbell(
     csv_path: str | Path | None = None,
     max_frequency_hz: float | None = None,
     csv_stream: CsvStream | None = None,
-    sweep: Sweep | None = None,
+    first_paths: Sequence[Solver] = (),
 ) -> CampbellResult:
     """Campbell diagram: every mode below the band's top at each speed [rpm], tracked and
     named; the top is the ``n_modes``-th lowest frequency at the speed where that is lowest
@@ -387,8 +380,8 @@ def campbell(
     max_frequency_hz : every mode below this frequency [Hz] at every speed instead of the
         lowest ``n_modes`` (then only the first guess), so that no line starts or stops inside
         the band; modes up to ``FMAX_TRACKING_MARGIN`` above it are solved and tracked too.
-    sweep : the certified ModeSets from this function instead of the solver chain ``solver``
-        (a path not yet in the registry, e.g. ``heads_reduced.sweep_head_modes``).
+    first_paths : solver paths tried before the chain ``solver`` (an analysis' own, e.g.
+        ``heads_reduced.HEAD_PATHS``); the chain takes over a speed they do not certify.
     """
     if n_modes < 1:
         raise ModelError("n_modes: ask for at least 1 mode")
@@ -421,7 +414,7 @@ def campbell(
             reported,
             keep_shapes,
             None if max_frequency_hz else n_modes,
-            sweep,
+            first_paths,
         )
         for batch in batches:
             sets = [named.modes for named in batch]

@@ -28,6 +28,7 @@ from numpy.typing import NDArray
 
 from spindyn.analyses.heads_resolvent import ExactHeadOperator, exact_operator
 from spindyn.dofs import DofRef
+from spindyn.infra.memo import remember
 from spindyn.modeset import ModeSet
 from spindyn.pencil import ParametricPencil, dense
 from spindyn.solvers.sweep import sweep_modes
@@ -49,9 +50,6 @@ BASIS_TOLERANCE = 1e-12
 
 STATIC_SHIFT_RAD_S = np.pi
 """sigma of the static operator K_s = K0 + sigma^2 M [rad/s] (regular for a free model too)."""
-
-HEAD_FREE_CACHE_KEY = "_head_free_system"
-"""Where ``head_free_system`` keeps its result on the system (like its other derived data)."""
 
 
 def head_parts(system: SpinningSystem) -> list[tuple[HeadSubstructure, slice]]:
@@ -83,11 +81,7 @@ def head_free_system(system: SpinningSystem) -> tuple[SpinningSystem, NDArray[np
     """The model without its heads, and the coordinate of ``system`` of each of its
     coordinates: the parts, ties and fixed DOFs read back from x = T q (eq. Y.1). Made once
     per system (its harmonic decomposition is then made once too)."""
-    cache = system.__dict__  # a frozen dataclass still has a __dict__ (cached_property uses it)
-    if HEAD_FREE_CACHE_KEY not in cache:
-        cache[HEAD_FREE_CACHE_KEY] = _head_free_system(system)
-    found: tuple[SpinningSystem, NDArray[np.int64]] = cache[HEAD_FREE_CACHE_KEY]
-    return found
+    return remember(system.memo, "head-free system", lambda: _head_free_system(system))
 
 
 def _head_free_system(system: SpinningSystem) -> tuple[SpinningSystem, NDArray[np.int64]]:
@@ -145,10 +139,10 @@ class HeadsBasis:
     free_rigid: bool = False
     fallback_solver: str = "auto"
 
-    def head_free_modes(self, spin_speeds_rad_s: list[float]) -> list[ModeSet]:
+    def head_free_modes(self, spin_speeds_rad_s: list[float], n_workers: int = 1) -> list[ModeSet]:
         """The head-free model's certified modes at the speeds (one sweep of its chain)."""
         return sweep_modes(
-            self.free, spin_speeds_rad_s, self.n_free, self.fallback_solver, n_workers=1
+            self.free, spin_speeds_rad_s, self.n_free, self.fallback_solver, n_workers=n_workers
         )
 
     def at(

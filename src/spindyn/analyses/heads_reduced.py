@@ -3,42 +3,36 @@ and the heads' attachment modes at each speed (``heads_basis``, eq. H.7), solved
 refined by exact inverse iteration where the model is damped (``heads_refine``, eq. H.9), and
 checked on the full pencil by the one certification (docs/heads.md, eqs. H.7-H.10).
 
-At each speed the small problem is solved densely, every eigenpair lifted, x = W^-1 V y
-(eq. H.8), and checked by ``spindyn.solvers.checks.finalize_modes`` and ``certify``
-(eqs. S.10, S.28); a speed whose modes do not pass is solved again by the model's solver
-chain (``sweep_head_modes``). Real eigenvalues (divergence past a critical speed, eq. H.10)
-are kept as modes at 0 Hz with their own residuals and first-order error bounds.
+At each speed the small problem is solved by the dense kernel (``solvers.kernel``, eqs. S.7,
+S.11), every eigenpair lifted, x = W^-1 V y (eq. H.8), and finalized on the full pencil by
+``spindyn.solvers.checks.finalize_modes``. Real eigenvalues (divergence past a critical speed,
+eq. H.10) are kept as modes at 0 Hz with their own residuals and first-order error bounds.
 
-``HeadsReducedSolver`` follows the solver protocol (``spindyn.solvers.protocol``), so that it
-can be an entry of the solver registry.
+``HeadsReducedSolver`` is a solver path (``spindyn.solvers.protocol``): the chain runner
+(``solvers.sweep``) tries the heads' paths first (``HEAD_PATHS``), certifies their modes
+and, for a speed they do not certify, goes on down the model's chain. Nothing here falls
+back or certifies.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-import scipy.linalg as sla
 from numpy.typing import NDArray
 
 from spindyn.analyses.heads_basis import HeadsBasis, build_basis, head_parts
 from spindyn.analyses.heads_refine import refine_exactly
-from spindyn.modeset import RIGID_BODY_LIMIT_RAD_S, Attempt, ModeSet, signs_of
+from spindyn.infra.memo import remember
+from spindyn.modeset import RIGID_BODY_LIMIT_RAD_S, ModeSet, signs_of
 from spindyn.pencil import real_times
 from spindyn.solvers.blas import blas_threads
-from spindyn.solvers.checks import (
-    EIGENVALUE_TOLERANCE,
-    agreement,
-    certify,
-    error_bounds,
-    finalize_modes,
-    left_eigenvectors,
-)
-from spindyn.solvers.kernel import hermitian_modes, stiffness_null_space
-from spindyn.solvers.protocol import NotApplicable, PerSpeedPath, Request
+from spindyn.solvers.checks import error_bounds, finalize_modes, left_eigenvectors
+from spindyn.solvers.kernel import hermitian_modes, quadratic_triples, stiffness_null_space
+from spindyn.solvers.protocol import NotApplicable, Parallelism, PerSpeedPath, Request
 from spindyn.solvers.sweep import sweep_modes
 from spindyn.system import SpinningSystem
 
@@ -52,30 +46,6 @@ agreement settles a mode that only the pessimistic residual bound of eq. S.28 re
 
 DIVERGENCE_RELATIVE_IMAG = 1e-9
 """An eigenvalue with |Im| below this fraction of |lambda| is real (a divergence mode)."""
-
-
-def small_modes(
-    mass: NDArray[np.float64],
-    velocity: NDArray[np.float64],
-    stiffness: NDArray[np.float64],
-    shift: float,
-) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.complex128]]:
-    """Every eigenvalue of the small dense (lambda^2 M + lambda D + K) y = 0 with its right
-    and left eigenvectors y, z (z^H P(lambda) = 0), by QR on the inverted state matrix of
-    eq. S.11 (eigenvalues mu = 1/(lambda - sigma)): for a left eigenvector (w1, w2) of the
-    state matrix, z = Q(sigma)^-H w2 (eq. H.9)."""
-    m = mass.shape[0]
-    q = stiffness + shift * velocity + shift**2 * mass
-    factor = sla.lu_factor(q, check_finite=False)
-    state = np.zeros((2 * m, 2 * m))
-    state[:m, m:] = np.eye(m)
-    state[m:, :m] = -sla.lu_solve(factor, mass, check_finite=False)
-    state[m:, m:] = -sla.lu_solve(factor, velocity + 2.0 * shift * mass, check_finite=False)
-    mu, left, right = sla.eig(state, left=True, right=True, check_finite=False)
-    finite = np.abs(mu) > 0
-    lam = shift + 1.0 / mu[finite]
-    z = sla.lu_solve(factor, left[m:, finite], trans=2, check_finite=False)
-    return lam, right[:m, finite], z
 
 
 CONSERVATIVE_RESIDUAL = 8e-7
@@ -116,7 +86,7 @@ def basis_modes(
         found = hermitian_modes(mass, 0.5 * (vel - vel.T), stiff, min(n_wanted, len(mass)))
         if found is not None and 1.0 / found[0][0] >= limit:
             return np.asarray(1j / found[0], dtype=complex), lift @ found[1], None
-    lam, right, left = small_modes(mass, vel, stiff, -limit)
+    lam, right, left = quadratic_triples(mass, vel, stiff, -limit)
     keep = _wanted(lam, n_wanted)
     return lam[keep], lift @ right[:, keep], lift @ left[:, keep]
 
@@ -247,14 +217,31 @@ def with_divergence(
     )
 
 
+@dataclass(frozen=True)
+class HeadsState:
+    """What the heads' paths keep for a sweep: the reduced basis (eq. H.7, made once per
+    system and number of modes) and the head-free model's certified modes at the sweep's
+    speeds (one sweep of its chain)."""
+
+    basis: HeadsBasis
+    free_modes: dict[float, ModeSet]
+
+
 class HeadsReducedSolver(PerSpeedPath):
     """Solver path ``heads-reduced`` (eqs. H.7-H.10), applicable to models with heads; with
-    ``refine=False`` the path ``heads-basis`` (the reduced basis' modes unrefined). Its speeds
-    are independent given the basis (``PerSpeedPath``'s threads)."""
+        ``refine=False`` the path ``heads-basis`` (the reduced basis' modes unrefined: on a damped
+        model the second path whose agreement settles a mode that only the pessimistic residual
+        bound of eq. S.28 rejects). Both go before a chain (``HEAD_PATHS``, ``sweep_modes(...,
+        first=HEAD_PATHS)``); the chain runner falls back from them. Its speeds are independent
+        given the basis: a sweep shares them out to forked processes (many small dense problems,
+    GIL-bound as the cyclic blocks are)."""
 
     def __init__(self, refine: bool = True) -> None:
         self.refine = refine
         self.name = NAME if refine else BASIS_NAME
+
+    def parallelism(self, system: SpinningSystem, request: Request | None = None) -> Parallelism:
+        return "processes"
 
     def prepare(
         self,
@@ -262,86 +249,57 @@ class HeadsReducedSolver(PerSpeedPath):
         spin_speeds_rad_s: list[float],
         request: Request,
         n_workers: int = 1,
-    ) -> HeadsBasis | NotApplicable:
+    ) -> HeadsState | NotApplicable:
         if not head_parts(system):
             return NotApplicable("the model has no heads")
         if system.speed_terms:
             return NotApplicable("speed-dependent bearing terms are not projected")
-        return build_basis(system, request.n_modes)
+        with blas_threads(1):
+            basis = remember(
+                system.memo,
+                ("heads-basis", request.n_modes),
+                lambda: build_basis(system, request.n_modes),
+            )
+            free = basis.head_free_modes(list(spin_speeds_rad_s), n_workers)
+        return HeadsState(basis, dict(zip(spin_speeds_rad_s, free, strict=True)))
 
     def solve(
-        self, system: SpinningSystem, spin_speed_rad_s: float, request: Request, state: Any
+        self, system: SpinningSystem, spin_speed_rad_s: float, request: Request, state: HeadsState
     ) -> ModeSet:
-        return reduced_modes(system, spin_speed_rad_s, state, request.n_modes, self.refine)
+        with blas_threads(1):  # many small dense problems
+            return reduced_modes(
+                system,
+                spin_speed_rad_s,
+                state.basis,
+                request.n_modes,
+                self.refine,
+                state.free_modes.get(spin_speed_rad_s),
+            )
+
+
+HEAD_PATHS = (HeadsReducedSolver(), HeadsReducedSolver(refine=False))
+"""The heads' paths, tried before a chain's (``sweep_modes(..., first=HEAD_PATHS)``)."""
 
 
 def sweep_head_modes(
     system: SpinningSystem,
     spin_speeds_rad_s: Sequence[float],
     n_modes: int,
-    fallback_solver: str = "auto",
+    solver: str = "auto",
     *,
-    basis: HeadsBasis | None = None,
+    n_workers: int = 1,
     progress: Callable[[int, int], None] | None = None,
 ) -> list[ModeSet]:
-    """Certified modes at every speed [rad/s] by the reduced path (eqs. H.7-H.10); a speed it
-    does not certify is solved by the chain ``fallback_solver`` (``sweep_modes``), and every
-    ModeSet records the paths tried (``ModeSet.attempts``). A model without heads goes to the
-    chain directly.
-
-    Parameters
-    ----------
-    system : the model.
-    spin_speeds_rad_s : speeds [rad/s].
-    n_modes : modes per speed.
-    fallback_solver : the registry chain for speeds the reduced path does not certify.
-    basis : a basis built before (root finding between grid speeds reuses the sweep's).
-    progress : progress(done, total).
-    """
-    speeds = [float(w) for w in spin_speeds_rad_s]
-    path = HeadsReducedSolver()
-    request = Request(n_modes=int(n_modes))
-    with blas_threads(1):
-        state: HeadsBasis | NotApplicable = (
-            basis if basis is not None else path.prepare(system, speeds, request)
-        )
-    if isinstance(state, NotApplicable):
-        chain = sweep_modes(system, speeds, n_modes, fallback_solver, n_workers=1)
-        return [
-            replace(
-                m, attempts=(Attempt(NAME, False, f"not applicable: {state.reason}"), *m.attempts)
-            )
-            for m in chain
-        ]
-    out = []
-    with blas_threads(1):  # many small dense problems
-        free_sets = state.head_free_modes(speeds)
-        for i, w in enumerate(speeds):
-            found = basis_modes(w, state, n_modes + GUARD_MODES, free_sets[i])
-            modes = lifted_modes(system, w, state, n_modes, refined(system, w, state, found), True)
-            verdict = certify(modes)
-            attempts: tuple[Attempt, ...] = (Attempt(NAME, True, "certified"),)
-            if not verdict.ok and verdict.settle_by_agreement and modes.solver == NAME:
-                # only the pessimistic residual bound failed: the unrefined reduced basis is
-                # the second path (eq. S.28), its modes found by projection, the refined ones
-                # by inverse iteration on the full pencil
-                other = lifted_modes(system, w, state, n_modes, found, False)
-                check = certify(other)
-                diff = agreement(modes, other)
-                if (check.ok or check.settle_by_agreement) and diff <= EIGENVALUE_TOLERANCE:
-                    verdict = replace(verdict, ok=True)
-                    attempts = (
-                        Attempt(NAME, False, verdict.reason),
-                        Attempt(BASIS_NAME, False, f"confirms {NAME}"),
-                        Attempt(NAME, True, f"eigenvalues agree with {BASIS_NAME} to {diff:.2g}"),
-                    )
-            if verdict.ok:
-                out.append(replace(modes, attempts=attempts))
-            else:
-                (other,) = sweep_modes(system, [w], n_modes, fallback_solver, n_workers=1)
-                out.append(
-                    replace(other, attempts=(Attempt(NAME, False, verdict.reason), *other.attempts))
-                )
-            if progress is not None:
-                progress(i + 1, len(speeds))
-    return out
+    """Certified modes at every speed [rad/s]: the heads' paths first (eqs. H.7-H.10), then
+    the chain ``solver`` for a speed they do not certify (``sweep_modes``, the one chain
+    runner; every ModeSet records the paths tried, ``ModeSet.attempts``). A model without
+    heads goes to the chain directly."""
+    return sweep_modes(
+        system,
+        spin_speeds_rad_s,
+        n_modes,
+        solver,
+        n_workers=n_workers,
+        progress=progress,
+        first=HEAD_PATHS,
+    )

@@ -14,7 +14,7 @@ ends found by root finding (docs/heads.md, eqs. H.10-H.12).
   smooth through the collision, is located instead.
 
 Every function value is a new certified eigen-solution at that speed
-(``heads_reduced.sweep_head_modes``, the sweep's basis reused).
+(``heads_reduced.sweep_head_modes``, the sweep's basis reused from the system's memo).
 """
 
 from __future__ import annotations
@@ -32,9 +32,8 @@ import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 from scipy.optimize import brentq, linear_sum_assignment
 
-from spindyn.analyses.campbell import campbell
-from spindyn.analyses.heads_basis import HeadsBasis, build_basis, head_parts
-from spindyn.analyses.heads_reduced import sweep_head_modes
+from spindyn.analyses.campbell import campbell, modes_to_solve
+from spindyn.analyses.heads_reduced import HEAD_PATHS, sweep_head_modes
 from spindyn.infra.units import rpm_to_rad_s
 from spindyn.modal.disk_descriptors import disk_mode_descriptor
 from spindyn.modeset import RIGID_BODY_FREQUENCY_HZ, ModeSet
@@ -128,30 +127,18 @@ class HeadsStabilityResult:
 
 
 class HeadSweep:
-    """The certified modes of a model with heads at any speed in a range, from one reduced
-    basis (``heads_reduced``): the sweep of ``campbell`` and every root finder's solve."""
+    """The certified modes of a model with heads at any speed: the heads' paths before the
+    chain ``solver`` (``heads_reduced.sweep_head_modes``; the reduced basis is made once per
+    system), for every root finder's solve."""
 
-    def __init__(
-        self,
-        system: SpinningSystem,
-        speeds_rpm: Iterable[float],
-        n_modes: int,
-        fallback_solver: str = "auto",
-    ):
-        self.system, self.n_modes, self.fallback = system, int(n_modes), fallback_solver
-        self.speeds_rpm = [float(r) for r in speeds_rpm]
-        self.basis: HeadsBasis | None = (
-            build_basis(system, self.n_modes, fallback_solver) if head_parts(system) else None
-        )
-
-    def __call__(
-        self, system: SpinningSystem, speeds_rad_s: list[float], n_modes: int
-    ) -> list[ModeSet]:
-        return sweep_head_modes(system, speeds_rad_s, n_modes, self.fallback, basis=self.basis)
+    def __init__(self, system: SpinningSystem, n_modes: int, solver: str = "auto"):
+        self.system, self.n_modes, self.solver = system, int(n_modes), solver
 
     def at(self, rpm: float) -> ModeSet:
         """The certified modes at one speed [rpm]."""
-        (modes,) = self(self.system, [float(rpm_to_rad_s(rpm))], self.n_modes)
+        (modes,) = sweep_head_modes(
+            self.system, [float(rpm_to_rad_s(rpm))], self.n_modes, self.solver
+        )
         return modes
 
 
@@ -172,10 +159,16 @@ def head_stability(
     """
     system = model if isinstance(model, SpinningSystem) else model.build_system()  # type: ignore[attr-defined]
     speeds = np.asarray(list(spin_speed_rpm), dtype=float)
-    n_solved = n_modes + max(6, n_modes // 2)
     with blas_threads(1):  # many small dense problems: one BLAS thread
-        sweep = HeadSweep(system, speeds, n_solved, fallback_solver)
-        result = campbell(model, speeds, n_modes=n_modes, keep_shapes=True, sweep=sweep)
+        sweep = HeadSweep(system, modes_to_solve(n_modes), fallback_solver)
+        result = campbell(
+            model,
+            speeds,
+            n_modes=n_modes,
+            solver=fallback_solver,
+            keep_shapes=True,
+            first_paths=HEAD_PATHS,
+        )
         divergence = divergence_zones(system, speeds, sweep)
         ends = [r for z in divergence for r in (z.start_rpm, z.end_rpm) if not math.isnan(r)]
         zones = divergence + flutter_zones(system, result, sweep, ends)

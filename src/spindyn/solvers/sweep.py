@@ -7,7 +7,8 @@ threads or serially, as the path says). Each speed whose modes fail the certific
 (``checks.certify``) goes on down the chain, where it is: every later path is prepared for that
 speed alone. Every returned ModeSet has passed the certification and records the paths tried
 (``ModeSet.attempts``); if no path certifies some speeds, ``SolverError`` says how many, names
-the first and gives each path's reason.
+the first and gives each path's reason. An analysis with paths of its own (the heads' reduced
+basis) puts them before the chain's (``first``): the same runner falls back from them.
 """
 
 from __future__ import annotations
@@ -80,6 +81,7 @@ def sweep_modes(
     n_workers: int = 2,
     progress: Progress | None = None,
     max_frequency_hz: float | None = None,
+    first: Sequence[Solver] = (),
 ) -> list[ModeSet]:
     """The lowest ``n_modes`` certified modes at each speed [rad/s], or, with
     ``max_frequency_hz``, every mode below that frequency: ``iter_sweep_modes`` as a list.
@@ -98,6 +100,7 @@ def sweep_modes(
             n_workers=n_workers,
             progress=progress,
             max_frequency_hz=max_frequency_hz,
+            first=first,
         )
     ) as stream:
         return list(stream)
@@ -115,6 +118,7 @@ def iter_sweep_modes(
     finish: Callable[[ModeSet], Any] | None = None,
     harmonic_shapes: bool = False,
     n_accurate: int | None = None,
+    first: Sequence[Solver] = (),
 ) -> Generator[Any, None, None]:
     """The certified ModeSet of each speed [rad/s], in the order of the speeds, as soon as it
     and every speed before it are certified (eq. S.32).
@@ -142,6 +146,8 @@ def iter_sweep_modes(
     harmonic_shapes : the ModeSets of a path that finds them in harmonic coordinates stay
         there (``ModeSet.coordinates``, eq. S.34); speeds that other paths solve, and
         ``max_frequency_hz`` sweeps, are in q.
+    first : paths tried before the chain's, in order (an analysis' own paths: the heads'
+        reduced basis, docs/heads.md); the chain takes over a speed they do not certify.
 
     Raises
     ------
@@ -156,14 +162,14 @@ def iter_sweep_modes(
         request = Request(
             n_modes=int(n_modes), harmonic_shapes=harmonic_shapes, n_accurate=n_accurate
         )
-        yield from _stream(system, speeds, request, solver, n_workers, progress, finish)
+        yield from _stream(system, speeds, request, solver, n_workers, progress, finish, first)
         return
     per_speed = shape_bytes(system, n_modes)
     size = max(FMAX_WINDOW_MIN_SPEEDS, STREAM_WINDOW_BYTES // per_speed)
     for start in range(0, len(speeds), size):
         window = speeds[start : start + size]
         for j, modes in enumerate(
-            _fmax_sweep(system, window, n_modes, solver, n_workers, max_frequency_hz)
+            _fmax_sweep(system, window, n_modes, solver, n_workers, max_frequency_hz, first)
         ):
             if progress is not None:
                 progress(start + j + 1, len(speeds))
@@ -213,6 +219,7 @@ def _fmax_sweep(
     solver: str,
     n_workers: int,
     max_frequency_hz: float,
+    first: Sequence[Solver] = (),
 ) -> list[ModeSet]:
     """Every certified mode below ``max_frequency_hz`` [Hz] at each speed, by passes with
     twice the modes for the speeds whose highest mode is still below it."""
@@ -221,7 +228,9 @@ def _fmax_sweep(
     n = max(1, min(int(n_modes), system.n_dofs))
     while pending:
         request = Request(n_modes=n)
-        sets = list(_stream(system, [speeds[i] for i in pending], request, solver, n_workers))
+        sets = list(
+            _stream(system, [speeds[i] for i in pending], request, solver, n_workers, first=first)
+        )
         for i, modes in zip(pending, sets, strict=True):
             top = float(modes.frequencies_hz.max(initial=0.0))
             if top > max_frequency_hz or modes.n_modes < n or n >= system.n_dofs:
@@ -236,8 +245,9 @@ def _fmax_sweep(
 
 
 class Chain:
-    """The chain of one solver name for one sweep (eq. S.32): the first applicable path,
-    prepared for every speed, and ``solve``, which takes one speed down the chain from it."""
+    """The chain of one solver name for one sweep (eq. S.32), after the paths ``first``: the
+    first applicable path, prepared for every speed, and ``solve``, which takes one speed
+    down the chain from it."""
 
     def __init__(
         self,
@@ -246,15 +256,20 @@ class Chain:
         request: Request,
         solver: str,
         n_workers: int,
+        first: Sequence[Solver] = (),
     ) -> None:
         self.system, self.request, self.n_speeds = system, request, len(speeds)
-        self.entries = registry.CHAINS[solver]
+        named = [(registry.SOLVERS[name], condition) for name, condition in registry.CHAINS[solver]]
+        self.entries: list[tuple[Solver, registry.Condition]] = [
+            *((path, registry.always) for path in first),
+            *named,
+        ]
         self.before: list[Attempt] = []
         self.position, self.path, self.state = len(self.entries), None, None
-        for position, (name, condition) in enumerate(self.entries):
+        for position, (path, condition) in enumerate(self.entries):
+            name = path.name
             if not condition(system, request, len(speeds)):
                 continue
-            path = registry.SOLVERS[name]
             state = _prepared(path, system, speeds, request, n_workers)
             if isinstance(state, NotApplicable):
                 self.before.append(Attempt(name, False, f"not applicable: {state.reason}"))
@@ -269,8 +284,8 @@ class Chain:
         attempts = list(self.before)
         candidate: tuple[str, ModeSet] | None = None
         for position in range(self.position, len(self.entries)):
-            name, condition = self.entries[position]
-            path = registry.SOLVERS[name]
+            path, condition = self.entries[position]
+            name = path.name
             if position == self.position:
                 state = self.state
             elif not condition(self.system, self.request, 1):
@@ -345,10 +360,11 @@ def _stream(
     n_workers: int,
     progress: Progress | None = None,
     finish: Callable[[ModeSet], Any] | None = None,
+    first: Sequence[Solver] = (),
 ) -> Iterator[Any]:
-    """Every speed down the chain, in order; a failed speed stops the yielding, the rest are
-    still solved so that the error counts them."""
-    chain = Chain(system, speeds, request, solver, n_workers)
+    """Every speed down the chain (after the paths ``first``), in order; a failed speed stops
+    the yielding, the rest are still solved so that the error counts them."""
+    chain = Chain(system, speeds, request, solver, n_workers, first)
 
     def one(w: float) -> Any:
         modes = chain.solve(w)
@@ -365,10 +381,11 @@ def _stream(
         if progress is not None:
             progress(i + 1, len(speeds))
     if failed:
-        first = failed[0]
+        one_failed = failed[0]
         raise SolverError(
-            f"no solver path certified the modes at {rad_s_to_rpm(first.spin_speed_rad_s):.6g} "
-            f"rpm ({len(failed)} of {len(speeds)} speeds failed): {first.reasons}"
+            "no solver path certified the modes at "
+            f"{rad_s_to_rpm(one_failed.spin_speed_rad_s):.6g} rpm ({len(failed)} of "
+            f"{len(speeds)} speeds failed): {one_failed.reasons}"
         )
 
 
