@@ -1,8 +1,9 @@
 """Heads on the paper model (examples/hdd_3disk_heads.toml, six heads): the cost per speed of
-the reduced path (spindyn.analyses.heads_reduced) against the head-free model's sweep
-(cyclic path) and against the registry's chain on the model with heads (what a sweep of it
-costs without the reduced path), measured in the same run; serial (one worker, one BLAS
-thread) so that the ratios compare algorithms.
+the heads' paths (spindyn.analyses.heads_reduced, run by the chain runner) against the
+head-free model's sweep (cyclic path) and against the registry's chain on the model with heads
+(what a sweep of it costs without the heads' paths), measured in the same run; serially (one
+worker, one BLAS thread) so that the ratios compare algorithms, and on two workers as the
+commands run.
 
     PYTHONPATH=src python benchmarks/bench_heads.py [--speeds 21] [--chain-speeds 1]
 """
@@ -16,7 +17,7 @@ from pathlib import Path
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from spindyn.analyses.heads_stability import HeadSweep
+from spindyn.analyses.heads_reduced import sweep_head_modes
 from spindyn.model.build import Model, load_model
 from spindyn.model.loader import read_model_data, validate_model_data
 from spindyn.model.overrides import apply_overrides
@@ -61,19 +62,23 @@ def main() -> None:
         f"paper model: {free.n_dofs} DOF; with six heads {damped.n_dofs} DOF; "
         f"{args.speeds} speeds 0-10000 rpm, {N_MODES} modes"
     )
-    _, t_free = _timed(lambda: sweep_modes(free, rad, N_MODES, "auto", n_workers=1))
-    per_free = t_free / len(rpm)
-    print(f"head-free sweep (cyclic): {per_free * 1e3:7.1f} ms/speed")
-    for name, system in (("heads, damped air bearings", damped), ("heads, undamped", conservative)):
-        sweep, t_basis = _timed(lambda system=system: HeadSweep(system, rpm, N_MODES))
-        sets, t_solve = _timed(lambda sweep=sweep, system=system: sweep(system, list(rad), N_MODES))
-        per = t_solve / len(rpm)
-        paths = sorted({m.attempts[-1].solver for m in sets})
-        print(
-            f"{name:28s}: basis {t_basis:5.2f} s (static r = {sweep.basis.static.shape[1]}), "
-            f"{per * 1e3:7.1f} ms/speed = {per / per_free:5.1f} x head-free; whole sweep "
-            f"{(t_basis + t_solve) / t_free:5.1f} x; accepted by {paths}"
-        )
+    for workers in (1, 2):
+        _, t_free = _timed(lambda w=workers: sweep_modes(free, rad, N_MODES, "auto", n_workers=w))
+        per_free = t_free / len(rpm)
+        print(f"{workers} worker(s): head-free sweep (cyclic) {per_free * 1e3:7.1f} ms/speed")
+        for name, system in (("damped air bearings", damped), ("undamped", conservative)):
+
+            def whole(system=system, w=workers):
+                system.memo.clear()  # the basis made again: it is part of a sweep's cost
+                return sweep_head_modes(system, list(rad), N_MODES, n_workers=w)
+
+            sets, t_solve = _timed(whole)
+            per = t_solve / len(rpm)
+            paths = sorted({m.attempts[-1].solver for m in sets})
+            print(
+                f"  heads, {name:20s}: {per * 1e3:7.1f} ms/speed = {per / per_free:5.1f} x "
+                f"head-free (the basis included); accepted by {paths}"
+            )
     chain = rad[: args.chain_speeds]
     sets, t_chain = _timed(
         lambda: sweep_modes(damped, chain, N_MODES, "auto", n_workers=1), repeat=1
@@ -81,7 +86,7 @@ def main() -> None:
     per_chain = t_chain / len(chain)
     print(
         f"registry chain on the damped model: {per_chain:7.1f} s/speed = "
-        f"{per_chain / per_free:7.0f} x head-free ({sets[0].path})"
+        f"{per_chain / per_free:7.0f} x the 2-worker head-free sweep ({sets[0].path})"
     )
 
 

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from spindyn.analyses.heads_reduced import paths_before
 from spindyn.infra.errors import ModelError
 from spindyn.infra.units import rpm_to_rad_s
 from spindyn.modal.band import CLUSTER_TOLERANCE, BandedSweep
@@ -185,11 +186,14 @@ def _resolved_stream(
     finish: Callable[[ModeSet], Any] | None = None,
     harmonic_shapes: bool = False,
     n_accurate: int | None = None,
-    first_paths: Sequence[Solver] = (),
+    first_paths: Sequence[Solver] | None = None,
 ) -> Generator[Any, None, None]:
     """The streamed sweep (``iter_sweep_modes``) with each speed's degenerate clusters
     resolved by the solver's workers (eq. N.3), or ``finish`` applied there instead;
-    ``harmonic_shapes``, ``n_accurate`` and ``first_paths`` (its ``first``) as there."""
+    ``harmonic_shapes``, ``n_accurate`` and ``first_paths`` (its ``first``; None: the
+    model's own, ``heads_reduced.paths_before``) as there."""
+    if first_paths is None:
+        first_paths = paths_before(system, solver)
     return iter_sweep_modes(
         system,
         list(rpm_to_rad_s(spin_speeds_rpm)),
@@ -241,7 +245,7 @@ def _streamed_batches(
     reported: Callable[[ModeSet], NDArray[np.int64]],
     keep_mass_shapes: bool = True,
     n_accurate: int | None = None,
-    first_paths: Sequence[Solver] = (),
+    first_paths: Sequence[Solver] | None = None,
 ) -> Iterator[list[_Named]]:
     """Every speed's ``_Named`` modes in order (resolved and named by the solver's workers),
     in batches of consecutive speeds of at most ``POSTPROCESS_BATCH_BYTES`` of shapes (one
@@ -351,7 +355,7 @@ def campbell(
     csv_path: str | Path | None = None,
     max_frequency_hz: float | None = None,
     csv_stream: CsvStream | None = None,
-    first_paths: Sequence[Solver] = (),
+    first_paths: Sequence[Solver] | None = None,
 ) -> CampbellResult:
     """Campbell diagram: every mode below the band's top at each speed [rpm], tracked and
     named; the top is the ``n_modes``-th lowest frequency at the speed where that is lowest
@@ -382,6 +386,8 @@ def campbell(
         the band; modes up to ``FMAX_TRACKING_MARGIN`` above it are solved and tracked too.
     first_paths : solver paths tried before the chain ``solver`` (an analysis' own, e.g.
         ``heads_reduced.HEAD_PATHS``); the chain takes over a speed they do not certify.
+        None: the model's own (``heads_reduced.paths_before``: the heads' paths on a model
+        with heads and the ``auto`` chain).
     """
     if n_modes < 1:
         raise ModelError("n_modes: ask for at least 1 mode")

@@ -281,6 +281,13 @@ HEAD_PATHS = (HeadsReducedSolver(), HeadsReducedSolver(refine=False))
 """The heads' paths, tried before a chain's (``sweep_modes(..., first=HEAD_PATHS)``)."""
 
 
+def paths_before(system: SpinningSystem, solver: str) -> tuple[HeadsReducedSolver, ...]:
+    """The analyses' own paths to try before the chain ``solver`` on ``system``: the heads'
+    where it has heads and the chain is ``auto`` (the fastest applicable; a named chain is
+    the user's choice), else none."""
+    return HEAD_PATHS if solver == "auto" and head_parts(system) else ()
+
+
 def sweep_head_modes(
     system: SpinningSystem,
     spin_speeds_rad_s: Sequence[float],
