@@ -63,11 +63,13 @@ def _certify_ends(
     a path cannot certify)."""
     import numpy as np
 
+    from spindyn.analyses.heads_reduced import paths_before
     from spindyn.infra.units import rpm_to_rad_s
     from spindyn.solvers.sweep import sweep_modes
 
     ends = sorted({float(speeds[0]), float(speeds[-1])})
-    sets = sweep_modes(system, list(rpm_to_rad_s(ends)), n_solved, solver=args.solver)
+    first = paths_before(system, args.solver)  # the heads' paths on a model with heads
+    sets = sweep_modes(system, list(rpm_to_rad_s(ends)), n_solved, solver=args.solver, first=first)
     return [
         {
             "speed_rpm": rpm,
