@@ -4,6 +4,7 @@ return on the ``auto`` chain is what an independent path (dense, on the whole pe
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from heads_models import disk_text, head_text, model
 from spindyn.analyses.campbell import campbell, modes
@@ -38,3 +39,25 @@ def test_modes_and_campbell_of_a_model_with_heads_are_the_dense_paths_modes():
     np.testing.assert_allclose(
         sweep.modal_results[1].frequency_hz, reference.frequencies_hz[:6], rtol=1e-8
     )
+
+
+def test_check_certifies_the_ends_of_a_model_with_heads_as_the_dense_path(tmp_path, capsys):
+    """``spindyn check`` on a model with heads: the ends' certified frequency range equals the
+    dense path's on the whole pencil."""
+    import json
+
+    from spindyn import cli
+
+    text = disk_text(2, 16) + HEAD
+    path = tmp_path / "model.toml"
+    path.write_text(text, encoding="utf-8")
+    code = cli.main(["check", str(path), "--rpm", "0:6000:3", "--modes", "6", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    ends = json.loads(captured.out)["certified"]
+    system = model(text).build_system()
+    for end in ends:
+        w = float(rpm_to_rad_s(end["speed_rpm"]))
+        (reference,) = sweep_modes(system, [w], end["n_modes"], "dense", n_workers=1)
+        assert end["min_freq_hz"] == pytest.approx(reference.frequencies_hz.min(), rel=1e-8)
+        assert end["max_freq_hz"] == pytest.approx(reference.frequencies_hz.max(), rel=1e-8)
