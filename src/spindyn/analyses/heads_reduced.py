@@ -229,12 +229,12 @@ class HeadsState:
 
 class HeadsReducedSolver(PerSpeedPath):
     """Solver path ``heads-reduced`` (eqs. H.7-H.10), applicable to models with heads; with
-        ``refine=False`` the path ``heads-basis`` (the reduced basis' modes unrefined: on a damped
-        model the second path whose agreement settles a mode that only the pessimistic residual
-        bound of eq. S.28 rejects). Both go before a chain (``HEAD_PATHS``, ``sweep_modes(...,
-        first=HEAD_PATHS)``); the chain runner falls back from them. Its speeds are independent
-        given the basis: a sweep shares them out to forked processes (many small dense problems,
-    GIL-bound as the cyclic blocks are)."""
+    ``refine=False`` the path ``heads-basis`` (the reduced basis' modes unrefined: on a damped
+    model the second path whose agreement settles a mode that only the pessimistic residual
+    bound of eq. S.28 rejects). Both go before a chain (``HEAD_PATHS``, ``sweep_modes(...,
+    first=HEAD_PATHS)``); the chain runner falls back from them. Its speeds are independent
+    given the basis: a sweep shares them out to forked processes (many small dense problems,
+    GIL-bound as the cyclic blocks are; the runner gives each one BLAS thread)."""
 
     def __init__(self, refine: bool = True) -> None:
         self.refine = refine
@@ -266,15 +266,14 @@ class HeadsReducedSolver(PerSpeedPath):
     def solve(
         self, system: SpinningSystem, spin_speed_rad_s: float, request: Request, state: HeadsState
     ) -> ModeSet:
-        with blas_threads(1):  # many small dense problems
-            return reduced_modes(
-                system,
-                spin_speed_rad_s,
-                state.basis,
-                request.n_modes,
-                self.refine,
-                state.free_modes.get(spin_speed_rad_s),
-            )
+        return reduced_modes(
+            system,
+            spin_speed_rad_s,
+            state.basis,
+            request.n_modes,
+            self.refine,
+            state.free_modes.get(spin_speed_rad_s),
+        )
 
 
 HEAD_PATHS = (HeadsReducedSolver(), HeadsReducedSolver(refine=False))
