@@ -125,7 +125,6 @@ class HeadsBasis:
     n_free : head-free modes per speed.
     exact : the exact resolvent of eq. H.9 (None: the head-free model is not cyclic).
     free_rigid : the head-free model has rigid-body modes (an unsupported model).
-    fallback_solver : the chain of the head-free modes.
     """
 
     static: NDArray[np.float64]
@@ -137,13 +136,12 @@ class HeadsBasis:
     n_free: int
     exact: ExactHeadOperator | None
     free_rigid: bool = False
-    fallback_solver: str = "auto"
 
     def head_free_modes(self, spin_speeds_rad_s: list[float], n_workers: int = 1) -> list[ModeSet]:
-        """The head-free model's certified modes at the speeds (one sweep of its chain)."""
-        return sweep_modes(
-            self.free, spin_speeds_rad_s, self.n_free, self.fallback_solver, n_workers=n_workers
-        )
+        """The head-free model's certified modes at the speeds (one sweep of the ``auto``
+        chain: the head-free model's disks are cyclic where the heads' exact resolvent
+        applies)."""
+        return sweep_modes(self.free, spin_speeds_rad_s, self.n_free, "auto", n_workers=n_workers)
 
     def at(
         self, spin_speed_rad_s: float, free_modes: ModeSet | None = None
@@ -162,7 +160,7 @@ class HeadsBasis:
         return basis, tuple(dense(a) for a in pencil.at(spin_speed_rad_s))
 
 
-def build_basis(system: SpinningSystem, n_modes: int, fallback_solver: str = "auto") -> HeadsBasis:
+def build_basis(system: SpinningSystem, n_modes: int) -> HeadsBasis:
     """The speed-independent part of eq. H.7 for ``system`` and ``n_modes`` modes a speed."""
     free, mapping = head_free_system(system)
     weights = system.jacobi_weights
@@ -181,8 +179,6 @@ def build_basis(system: SpinningSystem, n_modes: int, fallback_solver: str = "au
         mapping,
         n_free,
         exact,
-        False,
-        fallback_solver,
     )
     (rest,) = model.head_free_modes([0.0])
     return replace(model, free_rigid=bool(rest.is_rigid_body.any()))
