@@ -106,7 +106,7 @@ def reduced_modes(
     found = basis_modes(spin_speed_rad_s, model, n_modes + GUARD_MODES, free_modes)
     if refine:
         found = refined(system, spin_speed_rad_s, model, found)
-    return lifted_modes(system, spin_speed_rad_s, model, n_modes, found, refine)
+    return lifted_modes(system, spin_speed_rad_s, model, n_modes, found, refine, free_modes)
 
 
 Eigenpairs = tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.complex128] | None]
@@ -137,8 +137,11 @@ def lifted_modes(
     n_modes: int,
     found: Eigenpairs,
     refine: bool,
+    free_modes: ModeSet | None = None,
 ) -> ModeSet:
-    """The ModeSet of eigenpairs in q (``finalize_modes``; divergence modes, eq. H.10)."""
+    """The ModeSet of eigenpairs in q (``finalize_modes``; divergence modes, eq. H.10);
+    ``free_modes``: the head-free modes the basis was made of at this speed (solved again if
+    None)."""
     lam, x, y = found
     # rigid-body modes only where the head-free model has them (a free model): the heads add
     # springs to ground, never a mechanism; a near-zero eigenvalue of a supported model is a
@@ -146,7 +149,7 @@ def lifted_modes(
     # left out as every path leaves it out
     rigid = np.zeros((system.n_dofs, 0))
     if model.free_rigid:
-        basis, (mass, _, stiff) = model.at(spin_speed_rad_s)
+        basis, (mass, _, stiff) = model.at(spin_speed_rad_s, free_modes)
         rigid = (basis / model.weights[:, None]) @ stiffness_null_space(stiff, mass)
     name = NAME if refine or y is None else BASIS_NAME
     real = np.abs(lam.imag) <= DIVERGENCE_RELATIVE_IMAG * np.abs(lam)
