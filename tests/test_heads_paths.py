@@ -3,10 +3,13 @@ return on the ``auto`` chain is what an independent path (dense, on the whole pe
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
 from heads_models import disk_text, head_text, model
+from spindyn import cli
 from spindyn.analyses.campbell import campbell, modes
 from spindyn.analyses.heads_reduced import HEAD_PATHS, paths_before
 from spindyn.infra.units import rpm_to_rad_s
@@ -44,10 +47,6 @@ def test_modes_and_campbell_of_a_model_with_heads_are_the_dense_paths_modes():
 def test_check_certifies_the_ends_of_a_model_with_heads_as_the_dense_path(tmp_path, capsys):
     """``spindyn check`` on a model with heads: the ends' certified frequency range equals the
     dense path's on the whole pencil."""
-    import json
-
-    from spindyn import cli
-
     text = disk_text(2, 16) + HEAD
     path = tmp_path / "model.toml"
     path.write_text(text, encoding="utf-8")
