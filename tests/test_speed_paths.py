@@ -117,9 +117,10 @@ def test_memory_is_flat_in_the_number_of_speeds(tmp_path, small_chunks):
     result keeps per speed: the lines (24 bytes per mode), the frequency tables (8 bytes per
     line) and, until the band is known (eq. N.8), each named mode's record for its CSV row
     (80 bytes: frequency, damping, residual, 5 energies, label, line) and each solved mode's
-    line and frequency (16 bytes): here under 2 kB per speed (about 1.6 kB measured; one
-    ModeSet of this model kept alive would add ~4 kB, and is caught directly by
-    test_no_earlier_chunk_of_mode_sets_survives)."""
+    line and frequency (16 bytes): here under 2 kB per speed (about 1.1 kB measured, with the
+    CSV committed in 8 kB buffers; its text copy's 64 k-character buffer added ~0.7 kB here and
+    made it flaky at 1.9-2.0 kB; one ModeSet of this model kept alive would add ~4 kB, and is
+    caught directly by test_no_earlier_chunk_of_mode_sets_survives)."""
     system = synthesize([point_rotor()])
 
     def peak(n_speeds: int) -> int:

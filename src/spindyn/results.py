@@ -270,14 +270,14 @@ class CsvStream:
         self, path: Path, columns: Sequence[str] = CSV_COLUMNS, comment: str | None = None
     ) -> None:
         import csv
+        import io
         import tempfile
 
         self.path = Path(path)
         self.columns = list(columns)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._handle = tempfile.TemporaryFile(
-            "w+", dir=self.path.parent, newline="", encoding="utf-8"
-        )
+        self._raw = tempfile.TemporaryFile("w+b", dir=self.path.parent)
+        self._handle = io.TextIOWrapper(self._raw, encoding="utf-8", newline="")
         self._writer = csv.writer(self._handle)
         for line in (comment or "").splitlines():
             self._handle.write(f"# {line}\n")
@@ -294,17 +294,18 @@ class CsvStream:
         )
 
     def commit(self, path: Path | None = None) -> Path:
-        """Copy the rows onto ``path`` (default: the stream's own) atomically and close."""
+        """Copy the rows onto ``path`` (default: the stream's own) atomically and close: the
+        file's bytes as written (UTF-8), in buffers of ``io.DEFAULT_BUFFER_SIZE``, so that the
+        copy holds a few kB whatever the file's size (a text copy decodes 64 k characters at a
+        time, ~0.2 MB)."""
+        import io
         import shutil
 
         target = self.path if path is None else Path(path)
         self._handle.flush()
-        self._handle.seek(0)
-        with (
-            atomic.atomic_path(target) as tmp,
-            tmp.open("w", newline="", encoding="utf-8") as out,
-        ):
-            shutil.copyfileobj(self._handle, out)
+        self._raw.seek(0)
+        with atomic.atomic_path(target) as tmp, tmp.open("wb") as out:
+            shutil.copyfileobj(self._raw, out, io.DEFAULT_BUFFER_SIZE)
         self._handle.close()
         return target
 
