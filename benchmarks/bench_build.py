@@ -16,7 +16,7 @@ import time
 from _models import hdd_system, machine
 
 import spindyn.model.build as model_build
-from spindyn.solvers.harmonic import harmonic_transformation
+from spindyn.harmonics.decomposition import harmonic_transformation
 
 
 def main() -> None:

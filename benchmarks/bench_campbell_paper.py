@@ -18,10 +18,10 @@ import numpy as np
 from _models import hdd_system, machine
 from threadpoolctl import threadpool_limits
 
-from spindyn.solvers.blas import blas_threads
+from spindyn.harmonics.decomposition import harmonic_transformation
+from spindyn.infra.blas import blas_threads
 from spindyn.solvers.cyclic import solve_cyclic, train_lateral_basis
 from spindyn.solvers.dense import solve_state_space
-from spindyn.solvers.harmonic import harmonic_transformation
 from spindyn.solvers.sweep import sweep_modes
 
 N_SPEEDS, N_MODES, N_DENSE, N_PASSES = 101, 30, 5, 5

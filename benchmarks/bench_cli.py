@@ -108,7 +108,7 @@ import spindyn.analyses.campbell as analysis
 from spindyn.cli.common import load_model_arg
 from spindyn.modal.tracking import ModeTracker
 from spindyn.results import CsvStream
-from spindyn.solvers.harmonic_modes import block_of_rows, mass_and_gyroscopic
+from spindyn.harmonics.block_pencil import block_of_rows, mass_and_gyroscopic
 from spindyn.solvers.sweep import iter_sweep_modes
 mark("imports (analysis, plotting)")
 class A: model = EXAMPLE; set = []

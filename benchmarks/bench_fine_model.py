@@ -18,8 +18,8 @@ import numpy as np
 from _models import hdd_system, machine
 from threadpoolctl import threadpool_limits
 
+from spindyn.harmonics.decomposition import harmonic_transformation
 from spindyn.solvers.cyclic import solve_cyclic
-from spindyn.solvers.harmonic import harmonic_transformation
 
 N_SPEEDS, N_MODES, N_WORKERS = 51, 30, 2
 

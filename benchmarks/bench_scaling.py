@@ -45,11 +45,11 @@ def one(n_disks: int, n_r: int, n_t: int) -> dict[str, float]:
     from threadpoolctl import threadpool_limits
 
     from spindyn.analyses.campbell import modal_results
+    from spindyn.harmonics.block_pencil import mass_and_gyroscopic
+    from spindyn.harmonics.decomposition import harmonic_transformation
     from spindyn.modal.degenerate import resolve_degenerate_mode_sets
     from spindyn.modal.tracking import ModeTracker
     from spindyn.solvers.cyclic import solve_cyclic
-    from spindyn.solvers.harmonic import harmonic_transformation
-    from spindyn.solvers.harmonic_modes import mass_and_gyroscopic
 
     t0 = time.perf_counter()
     system = hdd_system(n_r, n_t) if n_disks == 3 else stack_system(n_disks, n_r, n_t)

@@ -7,10 +7,10 @@ import numpy as np
 import scipy.sparse as sp
 
 from factories import HDD_EXAMPLE
+from spindyn.harmonics.decomposition import harmonic_transformation
 from spindyn.model import load_model
 from spindyn.pencil import JACOBI_SHIFT_RAD_S as DEFAULT_SHIFT_RAD_S
 from spindyn.pencil import is_symmetric
-from spindyn.solvers.harmonic import harmonic_transformation
 
 FIELDS = ("mass", "damping", "gyroscopic_per_rad_s", "stiffness", "stiffness_per_rad_s2")
 

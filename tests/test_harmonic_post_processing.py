@@ -11,6 +11,8 @@ import pytest
 
 import spindyn.analyses.campbell as analysis
 from factories import HDD_EXAMPLE
+from spindyn.harmonics.block_pencil import expanded, full_modes, mass_and_gyroscopic, pencil_of
+from spindyn.harmonics.decomposition import harmonic_transformation
 from spindyn.modal import harmonic_naming
 from spindyn.modal.degenerate import resolve_degenerate_mode_sets
 from spindyn.modal.naming import describe_mode_sets
@@ -23,8 +25,6 @@ from spindyn.solvers import cyclic_blocks, kernel
 from spindyn.solvers.checks import RESIDUAL_TOLERANCE
 from spindyn.solvers.cyclic import CyclicSolver
 from spindyn.solvers.cyclic_blocks import DENSE_BLOCK_MAX_DOFS, block_modes
-from spindyn.solvers.harmonic import harmonic_transformation
-from spindyn.solvers.harmonic_modes import expanded, full_modes, mass_and_gyroscopic, pencil_of
 from spindyn.solvers.protocol import Request
 from spindyn.solvers.sweep import iter_sweep_modes, sweep_modes
 

@@ -11,7 +11,7 @@ import pytest
 from heads_models import disk_text, head_text, model
 from spindyn import cli
 from spindyn.analyses.heads_basis import head_free_system
-from spindyn.solvers.harmonic import harmonic_transformation
+from spindyn.harmonics.decomposition import harmonic_transformation
 from spindyn.solvers.sweep import sweep_modes
 from spindyn.substructures.disk import DiskSubstructure
 from spindyn.substructures.disk_surface import point_operators

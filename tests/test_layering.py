@@ -90,6 +90,7 @@ LAYERS: tuple[frozenset[str], ...] = tuple(
         {"superelements"},
         {"substructures", "floating_frame", "synthesis", "system"},
         {"model"},
+        {"harmonics"},
         {"solvers"},
         {"results"},
         {"modal"},

@@ -14,12 +14,16 @@ import scipy.sparse as sp
 from factories import point_rotor, small_spindle
 from spindyn.dofs import INTERFACE_KINDS, RIGID_NODE
 from spindyn.elements.materials import Material
+from spindyn.harmonics.decomposition import (
+    MATRIX_FIELDS,
+    harmonic_transformation,
+    real_fourier_matrix,
+)
 from spindyn.infra.errors import SolverError
 from spindyn.model import load_model
 from spindyn.solvers import cyclic, cyclic_blocks, kernel, reduced, sweep
 from spindyn.solvers.cyclic import solve_cyclic
 from spindyn.solvers.dense import solve_state_space
-from spindyn.solvers.harmonic import MATRIX_FIELDS, harmonic_transformation, real_fourier_matrix
 from spindyn.solvers.protocol import Request
 from spindyn.solvers.sparse import CONVERGED_RESIDUAL
 from spindyn.solvers.sweep import sweep_modes
@@ -303,7 +307,7 @@ def _state_space_frequencies(block, spin):
 def _lateral_sweep(system, speeds, n_modes):
     dec = harmonic_transformation(system)
     basis, trained = cyclic.train_lateral_basis(system, dec, speeds, n_modes)
-    assert basis is not None and basis.basis.size < dec.blocks[basis.block].size // 2
+    assert basis is not None and basis.size < dec.blocks[dec.lateral_block].size // 2
     return dec, basis, trained
 
 
@@ -378,7 +382,7 @@ def test_missing_mode_is_caught_by_the_inertia_count(paper_system):
     near the missing frequency: only the count (eq. S.24) can see it, and it does."""
     speeds = np.linspace(0.0, 10000 * RPM, 9)
     dec, basis, _ = _lateral_sweep(paper_system, speeds, 30)
-    block = dec.blocks[basis.block]
+    block = dec.blocks[dec.lateral_block]
     spin = 0.0
     omega, shapes = cyclic_blocks.half_modes(block.whirl, spin, 40)
     cutoff_hz = solve_cyclic(paper_system, spin, 30, dec).frequencies_hz[-1]
@@ -388,10 +392,8 @@ def test_missing_mode_is_caught_by_the_inertia_count(paper_system):
     assert len(clusters) >= 3
     missing = clusters[-2]  # a whole cluster below the cut-off
     kept = np.setdiff1d(np.arange(wanted + 4), missing)
-    y = cyclic_blocks.half_coordinates(block.whirl, shapes[:, kept])
-    crippled = cyclic_blocks.LateralBasis(
-        basis.block, reduced.ReducedBasis.spanning(block.whirl, y)
-    )
+    y = block.whirl.half_coordinates(shapes[:, kept])
+    crippled = reduced.ReducedBasis.spanning(block.whirl, y)
     ritz = cyclic_blocks.lateral_ritz(crippled, block, spin)
     k = int(np.searchsorted(np.abs(ritz.signed_rad_s), omega_c, side="right"))
     assert k == wanted - len(missing)

@@ -81,23 +81,25 @@ def test_no_earlier_batch_of_mode_sets_survives(monkeypatch, small_chunks):
 
 def test_streamed_sweep_runs_ahead_by_a_bounded_window(monkeypatch):
     """The workers run ahead of the caller by at most two chunks per worker of at most
-    STREAM_WINDOW_BYTES / (4 n_workers) each; the ModeSets come in the order of the speeds and
+    streamed.WINDOW_BYTES / (4 n_workers) each; the ModeSets come in the order of the speeds and
     agree with the ones of the list sweep within their certified bounds."""
     from factories import small_spindle
+    from spindyn.infra import streamed
     from spindyn.solvers import sweep
 
     system = small_spindle(n_disks=2)
     per_speed = 16 * system.n_dofs * 8
-    monkeypatch.setattr(sweep, "STREAM_WINDOW_BYTES", 4 * 2 * per_speed * 3)  # chunks of 3
+    monkeypatch.setattr(streamed, "WINDOW_BYTES", 4 * 2 * per_speed * 3)  # chunks of 3
     speeds = np.linspace(0.0, 1000.0, 40)
     handed, solved = [], []
-    solve = sweep._checked
+    attempt = sweep._attempt
 
-    def counting(path, state, system_, request, w):
-        solved.append(w)
-        return solve(path, state, system_, request, w)
+    def counting(step, *args):
+        if step.__name__ == "solve":
+            solved.append(args[1])
+        return attempt(step, *args)
 
-    monkeypatch.setattr(sweep, "_checked", counting)
+    monkeypatch.setattr(sweep, "_attempt", counting)
     streamed = sweep.iter_sweep_modes(system, speeds, 8, n_workers=2, solver="sparse")
     for modes in streamed:
         handed.append(modes.spin_speed_rad_s)

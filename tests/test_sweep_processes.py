@@ -3,12 +3,13 @@
 import numpy as np
 
 from factories import small_spindle
+from spindyn.infra import streamed
 from spindyn.solvers import sweep
 
 
 def test_forked_workers_match_serial_sweep_bit_for_bit():
     system = small_spindle(n_disks=2)
-    speeds = np.linspace(0.0, 1000.0, 2 * sweep.PROCESS_MIN_SPEEDS_PER_WORKER)
+    speeds = np.linspace(0.0, 1000.0, 2 * streamed.PROCESS_MIN_ITEMS_PER_WORKER)
     calls = []
     parallel = sweep.sweep_modes(
         system, speeds, 12, n_workers=2, progress=lambda d, t: calls.append((d, t))

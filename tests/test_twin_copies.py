@@ -1,4 +1,4 @@
-"""Identical disks' harmonic blocks (twins, eq. S.35): their modes are finalized, resolved and
+"""Identical disks' harmonic blocks (twins, eq. S.35): solved once, their modes resolved and
 named once. Each shortcut is checked against the full computation it replaces, and the
 copies against the physics: every copy is an eigenpair of the pencil it lives on."""
 
@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from factories import HDD_EXAMPLE
+from spindyn.harmonics.block_pencil import block_of_rows, mass_and_gyroscopic, pencil_of
 from spindyn.modal import degenerate, harmonic_naming
 from spindyn.modal.degenerate import resolve_degenerate_mode_sets
 from spindyn.modal.naming import describe_mode_sets
@@ -17,7 +18,6 @@ from spindyn.model import load_model
 from spindyn.pencil import scaled_residuals
 from spindyn.solvers import cyclic
 from spindyn.solvers.checks import RESIDUAL_TOLERANCE
-from spindyn.solvers.harmonic_modes import block_of_rows, mass_and_gyroscopic, pencil_of
 
 SPEEDS_RAD_S = [0.0, 150.0, 800.0]
 
@@ -27,38 +27,18 @@ def _system():
     return load_model(HDD_EXAMPLE).build_system()
 
 
-def _solved(speed: float, dedupe: bool, monkeypatch: pytest.MonkeyPatch):
-    system = _system()
-    if not dedupe:
-        monkeypatch.setattr(cyclic, "_twin_copies", lambda *a: None)
-    modes = cyclic.solve_cyclic(system, speed, 45, harmonic=True)
-    monkeypatch.undo()
-    return modes
-
-
-@pytest.mark.parametrize("speed", SPEEDS_RAD_S)
-def test_copies_finalized_once_equal_copies_finalized_each(speed, monkeypatch) -> None:
-    once, each = _solved(speed, True, monkeypatch), _solved(speed, False, monkeypatch)
-    assert once.coordinates.blocks == each.coordinates.blocks
-    source = harmonic_naming.twin_copy_sources(_system(), once)
-    assert np.sum(source != np.arange(once.n_modes)) >= 10  # three disks: many copies
-    np.testing.assert_allclose(once.eigenvalues, each.eigenvalues, rtol=1e-13, atol=0)
-    scale = np.abs(each.shapes).max()
-    for name in ("shapes", "mass_shapes", "velocity_shapes"):
-        a, b = getattr(once, name), getattr(each, name)
-        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max() if b.size else 0)
-    assert np.abs(once.shapes).max() == pytest.approx(scale)
-    np.testing.assert_array_equal(once.energy_signs, each.energy_signs)
-    np.testing.assert_array_equal(once.is_rigid_body, each.is_rigid_body)
-    np.testing.assert_allclose(once.error_bounds, each.error_bounds, rtol=1e-6, atol=1e-20)
-    assert np.all(once.residuals <= RESIDUAL_TOLERANCE)
+def _solved(speed: float, monkeypatch: pytest.MonkeyPatch | None = None):
+    return cyclic.solve_cyclic(_system(), speed, 45, harmonic=True)
 
 
 @pytest.mark.parametrize("speed", SPEEDS_RAD_S)
 def test_every_copy_is_an_eigenpair_of_its_pencil(speed, monkeypatch) -> None:
-    """The copies' residuals recomputed from scratch on the block-diagonal pencil: they are
-    the residuals the set reports, and certified."""
-    modes = _solved(speed, True, monkeypatch)
+    """A twin block's modes are bit-for-bit copies of its twin's (what naming once relies
+    on), and their residuals recomputed from scratch on the block-diagonal pencil are the
+    residuals the set reports, and certified."""
+    modes = _solved(speed)
+    source = harmonic_naming.twin_copy_sources(_system(), modes)
+    assert np.sum(source != np.arange(modes.n_modes)) >= 10  # three disks: exact copies
     pencil, _ = pencil_of(_system(), modes.coordinates)
     mass_x, vel, stiff = pencil.products(speed, modes.shapes)
     rho = scaled_residuals(
@@ -77,7 +57,7 @@ def test_clusters_of_distinct_blocks_are_left_as_they_are(speed, monkeypatch) ->
     resolution (eq. N.3) gives, up to the order of equal modes within their cluster: each
     mode of one is a mode of the other (|x^H M x'| = 1), with the same energy sign."""
     system = _system()
-    modes = _solved(speed, True, monkeypatch)
+    modes = _solved(speed)
     full = resolve_degenerate_mode_sets(system, [modes], operators=mass_and_gyroscopic)[0]
     short = resolve_degenerate_mode_sets(
         system, [modes], operators=mass_and_gyroscopic, block_of_rows=block_of_rows
@@ -109,7 +89,7 @@ def test_clusters_of_distinct_blocks_are_left_as_they_are(speed, monkeypatch) ->
 @pytest.mark.parametrize("speed", SPEEDS_RAD_S)
 def test_copies_named_once_get_the_names_of_copies_named_each(speed, monkeypatch) -> None:
     system = _system()
-    modes = _solved(speed, True, monkeypatch)
+    modes = _solved(speed)
     ((energy, labels),) = describe_mode_sets(system, [modes])
     monkeypatch.setattr(
         harmonic_naming, "twin_copy_sources", lambda system, modes: np.arange(modes.n_modes)

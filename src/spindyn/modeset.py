@@ -83,7 +83,7 @@ class ModeSet:
         same products; None where not computed.
     coordinates : None where ``shapes`` (and the other (n, k) arrays) are in the system's DOFs
         q; else the harmonic coordinates y they are in (eq. S.34): the modes of the cyclic
-        path before they are expanded, q = Q y (``spindyn.solvers.harmonic_modes.full_modes``).
+        path before they are expanded, q = Q y (``spindyn.harmonics.block_pencil.full_modes``).
     """
 
     spin_speed_rad_s: float
@@ -199,3 +199,11 @@ def signs_of(
     signs = np.where(value < 0, -1, 1).astype(np.int8)
     signs[np.asarray(is_rigid_body, dtype=bool)] = 1
     return signs
+
+
+def peak_phase(x: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Per column the unit factor c that makes the largest entry of c x real > 0."""
+    if x.shape[1] == 0:
+        return np.ones(0, dtype=complex)
+    peak = x[np.argmax(np.abs(x), axis=0), np.arange(x.shape[1])]
+    return np.abs(peak) / np.where(peak == 0, 1.0, peak)

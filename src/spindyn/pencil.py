@@ -26,6 +26,7 @@ from typing import Any, Literal
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 JACOBI_SHIFT_RAD_S = np.pi
@@ -296,6 +297,15 @@ class ParametricPencil:
                     return replace(out, basis=half.toarray())
         return None
 
+    def half_coordinates(self, shapes: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """The coordinates y of shapes of the pencil this whirl half came from (eq. S.21): x =
+        P y (forward) or conj(P y) (backward), P = ``basis``. Since P^T P = 0, P^H x vanishes
+        for a backward shape and P^H conj(x) for a forward one."""
+        forward = self.basis.conj().T @ shapes
+        backward = self.basis.conj().T @ shapes.conj()
+        pick = np.linalg.norm(forward, axis=0) >= np.linalg.norm(backward, axis=0)
+        return np.where(pick[None, :], forward, backward)
+
     @property
     def is_speed_affine(self) -> bool:
         """True if the pencil has no speed terms: D = C + Omega G1, K = K0 + Omega^2 K2."""
@@ -355,6 +365,50 @@ class ParametricPencil:
         rounding part of the eigenvalue error bound (eq. S.28)."""
         scale = self.absolute_products(spin_speed_rad_s, np.abs(shapes), abs_lambda)
         return np.asarray(np.einsum("ij,ij->j", np.abs(left_shapes), scale))
+
+    def left_eigenvectors(
+        self, spin_speed_rad_s: float, eigenvalues: ArrayLike, shapes: ArrayLike
+    ) -> NDArray[np.complex128]:
+        """Left eigenvectors y_k, y^H P(lambda_k) = 0, scaled to y^H (2 lambda M + D) x = 1
+        (eqs. X.3, S.29), by two steps of inverse iteration on P(lambda_k)^H from a shifted
+        start (the LU of the nearly singular P^H amplifies the null direction by ~1/eps). M, D
+        and K are laid on one sparsity pattern once, so that each mode's P(lambda) is a sum of
+        three vectors."""
+        mass, damping, stiffness = self.at(spin_speed_rad_s)
+        lam = np.asarray(eigenvalues, dtype=complex)
+        x = np.asarray(shapes, dtype=complex)
+        n = x.shape[0]
+        pattern = sp.csc_matrix(abs(mass) + abs(damping) + abs(stiffness) + sp.identity(n))
+        pattern.sort_indices()
+        m, d, k, eye = (_on_pattern(pattern, a) for a in (mass, damping, stiffness, sp.identity(n)))
+        top_m, top_k = float(np.abs(m).max(initial=0.0)), float(np.abs(k).max(initial=0.0))
+        rng = np.random.default_rng(0)
+        out = np.empty_like(x)
+        for j, l in enumerate(lam):
+            shift = 1e-10 * (abs(l) ** 2 * top_m + top_k)
+            values = l**2 * m + l * d + k + shift * eye
+            lu = spla.splu(
+                sp.csc_matrix((values, pattern.indices, pattern.indptr), shape=(n, n)),
+                permc_spec="MMD_AT_PLUS_A",  # a (nearly) symmetric pattern: less fill than COLAMD
+            )
+            y = rng.standard_normal(n) + 0j
+            for _ in range(2):
+                y = lu.solve(y, trans="H")
+                y = y / np.linalg.norm(y)
+            scale = np.conj(y) @ (2 * l * (mass @ x[:, j]) + damping @ x[:, j])
+            out[:, j] = y / np.conj(scale)
+        return out
+
+
+def _on_pattern(pattern: sp.csc_matrix, a: Any) -> NDArray[np.float64]:
+    """The entries of ``a`` at the positions of ``pattern``'s stored entries (sorted CSC)."""
+    n = pattern.shape[0]
+    columns = np.repeat(np.arange(n), np.diff(pattern.indptr))
+    keys = columns * n + pattern.indices
+    a = sp.coo_matrix(a)
+    out = np.zeros(len(keys), dtype=np.result_type(a.dtype, float))
+    np.add.at(out, np.searchsorted(keys, a.col.astype(np.int64) * n + a.row), a.data)
+    return out
 
 
 def _commutes(turn: sp.csr_matrix, a: sp.csr_matrix) -> bool:

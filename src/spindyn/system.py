@@ -3,6 +3,7 @@ the way back from the global coordinates q to every part."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -12,7 +13,9 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.dofs import DofRef, GlobalDofIndex
-from spindyn.pencil import ParametricPencil
+from spindyn.infra.errors import SolverError
+from spindyn.infra.units import rad_s_to_rpm
+from spindyn.pencil import JACOBI_FLOOR, ParametricPencil
 from spindyn.substructures.base import Substructure
 
 
@@ -101,3 +104,53 @@ class SpinningSystem(ParametricPencil):
         if name not in self._part_transformations:
             self.part(name)  # raises the KeyError naming the parts
         return self._part_transformations[name] @ q
+
+    def check_solvable(self, spin_speeds_rad_s: Sequence[float]) -> None:
+        """Raise SolverError unless nothing non-finite reaches a numerical library and the
+        model's dynamic range fits double precision: the speeds [rad/s], the matrices, the
+        speed terms' coefficients at every speed, the Jacobi span (eq. S.10) and the pencil
+        at the ends of the range."""
+        speeds = list(spin_speeds_rad_s)
+        if not all(math.isfinite(w) for w in speeds):
+            raise SolverError("spin speeds must be finite")
+        if not self.parts_are_finite:
+            raise SolverError(
+                "the model's matrices hold a non-finite entry (an input too large or too small "
+                "for double precision?)"
+            )
+        bad = next((w for w in speeds if not self.coefficients_are_finite_at(w)), None)
+        if bad is not None:
+            raise SolverError(f"a bearing coefficient is not finite at {rad_s_to_rpm(bad):.6g} rpm")
+        span, top, low = self.jacobi_span
+        if span > 1.0 / JACOBI_FLOOR:
+            where = f"{rad_s_to_rpm(min(speeds)):.6g} ... {rad_s_to_rpm(max(speeds)):.6g} rpm"
+            raise SolverError(
+                f"no solver path can solve the modes at {where}: the diagonal stiffness and mass "
+                f"of '{self.dofs[top]}' are {span:.1g} times those of '{self.dofs[low]}' "
+                f"(> {1 / JACOBI_FLOOR:g}), more than double precision holds in one model; fix: "
+                "make the stiff part less stiff (E x 1e4 of its support's is rigid enough) or the "
+                "heavy part lighter"
+            )
+        for w in sorted({min(speeds), max(speeds)}) if speeds else []:
+            if not self.is_finite_at(w):
+                raise SolverError(
+                    f"the model's matrices hold a non-finite entry at {rad_s_to_rpm(w):.6g} rpm "
+                    "(an input too large or too small for double precision?)"
+                )
+
+    def stiffest_part(
+        self, spin_speed_rad_s: float, eigenvalue: complex, shape: NDArray[np.complex128]
+    ) -> tuple[str, float]:
+        """The part whose entries |x_s|^T |K_s(Omega)| |x_s| are the largest for the mode
+        (eigenvalue, shape), and how many times the mode's own stiffness |x^H K x| they are:
+        the ratio that the rounding eps multiplies in the bound of eq. S.28."""
+        mass_x, _, stiff_x = self.products(spin_speed_rad_s, shape)
+        own = abs(np.vdot(shape, stiff_x)) or abs(np.vdot(shape, mass_x)) * abs(eigenvalue) ** 2
+        best, name = 0.0, ""
+        for sub in self.substructures:
+            x_s = np.abs(self.expand(shape, sub.name)).ravel()
+            k_s = abs(sub.stiffness) + spin_speed_rad_s**2 * abs(sub.stiffness_per_rad_s2)
+            value = float(x_s @ (k_s @ x_s))
+            if value > best:
+                best, name = value, sub.name
+        return name, best / own

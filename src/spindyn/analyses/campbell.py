@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from spindyn.analyses.heads_reduced import paths_before
+from spindyn.harmonics.block_pencil import block_of_rows, full_modes, mass_and_gyroscopic
 from spindyn.infra.errors import ModelError
 from spindyn.infra.units import rpm_to_rad_s
 from spindyn.modal.band import CLUSTER_TOLERANCE, BandedSweep
@@ -28,7 +29,6 @@ from spindyn.modal.signature import energy_signs
 from spindyn.modal.tracking import ModeTracker
 from spindyn.modeset import ModeSet
 from spindyn.results import CampbellResult, CsvStream, ModalResult, ModeLabel
-from spindyn.solvers.harmonic_modes import block_of_rows, full_modes, mass_and_gyroscopic
 from spindyn.solvers.protocol import Solver
 from spindyn.solvers.sweep import iter_sweep_modes, shape_bytes
 from spindyn.system import SpinningSystem

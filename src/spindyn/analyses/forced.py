@@ -22,7 +22,6 @@ import scipy.sparse.linalg as spla
 from numpy.typing import ArrayLike, NDArray
 
 from spindyn.pencil import ParametricPencil, dense
-from spindyn.solvers.checks import left_eigenvectors
 
 DENSE_LIMIT_DOFS = 400
 """Systems up to this size are solved with dense LU, larger ones with sparse LU."""
@@ -104,7 +103,7 @@ def modal_receptance_damped(
     lam = np.asarray(eigenvalues, dtype=complex)
     x = np.asarray(shapes, dtype=complex)
     if left_shapes is None:
-        y = left_eigenvectors(system, spin_speed_rad_s, lam, x)
+        y = system.left_eigenvectors(spin_speed_rad_s, lam, x)
     else:
         y = np.asarray(left_shapes, dtype=complex)
     c = np.asarray(response, dtype=float)

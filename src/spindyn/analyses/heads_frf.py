@@ -24,9 +24,9 @@ from spindyn.analyses.forced import direct_receptance
 from spindyn.analyses.frf import FrequencyResponse
 from spindyn.analyses.heads_basis import head_free_system, head_parts
 from spindyn.analyses.heads_resolvent import exact_operator
+from spindyn.infra.blas import blas_threads
 from spindyn.infra.errors import ModelError
 from spindyn.infra.units import rpm_to_rad_s
-from spindyn.solvers.blas import blas_threads
 from spindyn.system import SpinningSystem
 
 DEFAULT_POINTS = 800

@@ -26,11 +26,11 @@ from numpy.typing import NDArray
 
 from spindyn.analyses.heads_basis import HeadsBasis, build_basis, head_parts
 from spindyn.analyses.heads_refine import refine_exactly
+from spindyn.infra.blas import blas_threads
 from spindyn.infra.memo import remember
 from spindyn.modeset import RIGID_BODY_LIMIT_RAD_S, ModeSet, signs_of
 from spindyn.pencil import real_times
-from spindyn.solvers.blas import blas_threads
-from spindyn.solvers.checks import error_bounds, finalize_modes, left_eigenvectors
+from spindyn.solvers.checks import error_bounds, finalize_modes
 from spindyn.solvers.kernel import hermitian_modes, quadratic_triples, stiffness_null_space
 from spindyn.solvers.protocol import NotApplicable, Parallelism, PerSpeedPath, Request
 from spindyn.solvers.sweep import sweep_modes
@@ -186,7 +186,7 @@ def with_divergence(
     x = x * np.sign(x[np.argmax(np.abs(x), axis=0), np.arange(x.shape[1])].real)
     mass_x, vel, stiff = system.products(w, x)
     residuals = system.residual(w, lam, x)
-    left = left_eigenvectors(system, w, lam, x)
+    left = system.left_eigenvectors(w, lam, x)
     rounding, from_residual = error_bounds(
         system, w, lam, x, residuals, left, conservative=False, products=(mass_x, vel)
     )

@@ -33,8 +33,8 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.dofs import Z
+from spindyn.harmonics.decomposition import HarmonicDecomposition, harmonic_transformation
 from spindyn.pencil import ParametricPencil, dense
-from spindyn.solvers.harmonic import HarmonicDecomposition, harmonic_transformation
 from spindyn.substructures.head import ARM_NODE, SLIDER_NODE, HeadSubstructure
 from spindyn.system import SpinningSystem
 

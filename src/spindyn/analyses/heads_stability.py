@@ -34,11 +34,11 @@ from scipy.optimize import brentq, linear_sum_assignment
 
 from spindyn.analyses.campbell import campbell, modes_to_solve
 from spindyn.analyses.heads_reduced import HEAD_PATHS, sweep_head_modes
+from spindyn.infra.blas import blas_threads
 from spindyn.infra.units import rpm_to_rad_s
 from spindyn.modal.disk_descriptors import disk_mode_descriptor
 from spindyn.modeset import RIGID_BODY_FREQUENCY_HZ, ModeSet
 from spindyn.results import CampbellResult, ModalResult, write_csv_atomic
-from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.kernel import negative_eigenvalues
 from spindyn.substructures.disk import DiskSubstructure
 from spindyn.system import SpinningSystem

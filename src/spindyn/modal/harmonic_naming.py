@@ -26,6 +26,8 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.assembly import block_diagonal
+from spindyn.harmonics.block_pencil import block_of_rows, decomposition_of
+from spindyn.harmonics.decomposition import HarmonicDecomposition
 from spindyn.infra.memo import remember
 from spindyn.modal.degenerate import column_blocks
 from spindyn.modal.disk_descriptors import descriptors_from_coefficients, norms_from_coefficients
@@ -34,8 +36,6 @@ from spindyn.modal.labels import DiskLabels, disk_mode_mask, labels_of
 from spindyn.modal.stacked import KIND_GROUPS, StackedParts, stacked_parts, whirl_power
 from spindyn.modeset import HarmonicRows, ModeSet
 from spindyn.results import ModeLabel
-from spindyn.solvers.harmonic import HarmonicDecomposition
-from spindyn.solvers.harmonic_modes import block_of_rows, decomposition_of
 from spindyn.substructures.base import CATEGORIES
 from spindyn.substructures.disk import DiskSubstructure
 from spindyn.system import SpinningSystem

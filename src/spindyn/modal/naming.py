@@ -75,11 +75,11 @@ def _described_one(system: SpinningSystem, modes: ModeSet) -> tuple[ModeEnergy, 
     """``describe_modes`` of one set, in harmonic coordinates where its shapes are (eq. N.7)."""
     if modes.coordinates is None:
         return describe_mode_sets(system, [modes])[0]
+    from spindyn.harmonics.block_pencil import full_modes
     from spindyn.modal.harmonic_naming import (
         NotInHarmonicCoordinates,
         describe_in_harmonic_coordinates,
     )
-    from spindyn.solvers.harmonic_modes import full_modes
 
     try:
         return describe_in_harmonic_coordinates(system, modes)

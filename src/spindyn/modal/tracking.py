@@ -200,7 +200,7 @@ class ModeTracker:
         pencil's in harmonic coordinates (eq. S.34)."""
         if modes.coordinates is None or self.system is None:
             return self.mass
-        from spindyn.solvers.harmonic_modes import mass_and_gyroscopic
+        from spindyn.harmonics.block_pencil import mass_and_gyroscopic
 
         return mass_and_gyroscopic(self.system, modes)[0]
 
@@ -217,7 +217,7 @@ class ModeTracker:
         if (rows is None) == (prev_rows is None):
             at, prev_at = _common_rows(rows, prev_rows)
             return (x if at is None else x[at]), (prev_mx if prev_at is None else prev_mx[prev_at])
-        from spindyn.solvers.harmonic_modes import expanded, pencil_of
+        from spindyn.harmonics.block_pencil import expanded, pencil_of
 
         if self.system is None:
             raise ValueError("tracking modes in harmonic coordinates needs the system")

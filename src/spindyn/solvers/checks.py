@@ -10,26 +10,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
-from spindyn.modeset import RIGID_BODY_LIMIT_RAD_S, ModeSet, frequency_clusters, signs_of
+from spindyn.modeset import (
+    RIGID_BODY_LIMIT_RAD_S,
+    ModeSet,
+    frequency_clusters,
+    peak_phase,
+    signs_of,
+)
 from spindyn.pencil import ParametricPencil, real_times, scaled_residuals
 from spindyn.solvers.kernel import on_axis
 from spindyn.system import SpinningSystem
-
-
-def oscillatory_order(eigenvalues: NDArray[np.complex128]) -> NDArray[np.int64]:
-    """The oscillatory modes of ``eigenvalues`` in the order ``finalize_modes`` keeps them:
-    Im lambda > 0 and |lambda| not below the rigid-body limit, by Im lambda (stable)."""
-    near_zero = np.abs(eigenvalues) < RIGID_BODY_LIMIT_RAD_S
-    oscillatory = ~near_zero & (eigenvalues.imag > 0.0)
-    kept = np.flatnonzero(oscillatory)
-    return kept[np.argsort(eigenvalues[kept].imag, kind="stable")]
 
 
 def finalize_modes(
@@ -56,7 +50,9 @@ def finalize_modes(
     """
     lam = np.asarray(eigenvalues, dtype=complex)
     x = np.asarray(shapes, dtype=complex)
-    order = oscillatory_order(lam)
+    # the oscillatory modes: Im lambda > 0 and |lambda| not below the rigid-body limit
+    kept = np.flatnonzero(~(np.abs(lam) < RIGID_BODY_LIMIT_RAD_S) & (lam.imag > 0.0))
+    order = kept[np.argsort(lam[kept].imag, kind="stable")]
     lam_osc, x_osc = lam[order], x[:, order]
     y_osc = None if left_shapes is None else np.asarray(left_shapes, dtype=complex)[:, order]
 
@@ -75,12 +71,8 @@ def finalize_modes(
         lam_all = _on_axis(lam_all, x_all, mass_x, vel, stiff, n_rigid)
         y_all = None
     elif y_all is None and 0 < system.n_dofs <= LEFT_VECTOR_MAX_DOFS and n_rigid < len(lam_all):
-        y_all = np.hstack(
-            [
-                x_all[:, :n_rigid],
-                left_eigenvectors(system, spin_speed_rad_s, lam_all[n_rigid:], x_all[:, n_rigid:]),
-            ]
-        )
+        left = system.left_eigenvectors(spin_speed_rad_s, lam_all[n_rigid:], x_all[:, n_rigid:])
+        y_all = np.hstack([x_all[:, :n_rigid], left])
     if y_all is not None and not conservative:
         y_all = _dual_in_clusters(lam_all, y_all, 2.0 * lam_all * mass_x + vel, n_rigid)
     residuals = scaled_residuals(system.jacobi_weights, lam_all, x_all, mass_x, vel, stiff)
@@ -157,6 +149,11 @@ def _on_axis(
     a[:n_rigid] = 0.0  # no real root: the rigid-body zeros are kept
     return on_axis(lam, a, g, c)[0]
 
+
+LEFT_VECTOR_MAX_DOFS = 20_000
+"""Up to this size ``finalize_modes`` computes the left eigenvectors of a non-conservative
+model (one sparse LU per mode, ``ParametricPencil.left_eigenvectors``); above it the error
+bound takes y = x (eq. S.28)."""
 
 RESIDUAL_TOLERANCE = 1e-6
 """Largest accepted scaled residual rho of eq. S.10. For the Rayleigh-quotient eigenvalues of
@@ -336,85 +333,15 @@ def _normalising_factors(
     return scale * peak_phase(x)
 
 
-def peak_phase(x: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """Per column the unit factor c that makes the largest entry of c x real > 0."""
-    if x.shape[1] == 0:
-        return np.ones(0, dtype=complex)
-    peak = x[np.argmax(np.abs(x), axis=0), np.arange(x.shape[1])]
-    return np.abs(peak) / np.where(peak == 0, 1.0, peak)
-
-
-LEFT_VECTOR_MAX_DOFS = 20_000
-"""Up to this size ``finalize_modes`` computes the left eigenvectors of a non-conservative
-model (one sparse LU per mode); above it the error bound takes y = x (eq. S.28)."""
-
-
-def left_eigenvectors(
-    system: ParametricPencil,
-    spin_speed_rad_s: float,
-    eigenvalues: ArrayLike,
-    shapes: ArrayLike,
-) -> NDArray[np.complex128]:
-    """Left eigenvectors y_k, y^H P(lambda_k) = 0, scaled to y^H (2 lambda M + D) x = 1
-    (eqs. X.3, S.29), by two steps of inverse iteration on P(lambda_k)^H from a shifted start
-    (the LU of the nearly singular P^H amplifies the null direction by ~1/eps). M, D and K are
-    laid on one sparsity pattern once, so that each mode's P(lambda) is a sum of three
-    vectors."""
-    mass, damping, stiffness = system.at(spin_speed_rad_s)
-    lam = np.asarray(eigenvalues, dtype=complex)
-    x = np.asarray(shapes, dtype=complex)
-    n = x.shape[0]
-    pattern = sp.csc_matrix(abs(mass) + abs(damping) + abs(stiffness) + sp.identity(n))
-    pattern.sort_indices()
-    m, d, k, eye = (_on_pattern(pattern, a) for a in (mass, damping, stiffness, sp.identity(n)))
-    top_m, top_k = float(np.abs(m).max(initial=0.0)), float(np.abs(k).max(initial=0.0))
-    rng = np.random.default_rng(0)
-    out = np.empty_like(x)
-    for j, l in enumerate(lam):
-        shift = 1e-10 * (abs(l) ** 2 * top_m + top_k)
-        values = l**2 * m + l * d + k + shift * eye
-        lu = spla.splu(
-            sp.csc_matrix((values, pattern.indices, pattern.indptr), shape=(n, n)),
-            permc_spec="MMD_AT_PLUS_A",  # a (nearly) symmetric pattern: less fill than COLAMD
-        )
-        y = rng.standard_normal(n) + 0j
-        for _ in range(2):
-            y = lu.solve(y, trans="H")
-            y = y / np.linalg.norm(y)
-        scale = np.conj(y) @ (2 * l * (mass @ x[:, j]) + damping @ x[:, j])
-        out[:, j] = y / np.conj(scale)
-    return out
-
-
-def _on_pattern(pattern: sp.csc_matrix, a: Any) -> NDArray[np.float64]:
-    """The entries of ``a`` at the positions of ``pattern``'s stored entries (sorted CSC)."""
-    n = pattern.shape[0]
-    columns = np.repeat(np.arange(n), np.diff(pattern.indptr))
-    keys = columns * n + pattern.indices
-    a = sp.coo_matrix(a)
-    out = np.zeros(len(keys), dtype=np.result_type(a.dtype, float))
-    np.add.at(out, np.searchsorted(keys, a.col.astype(np.int64) * n + a.row), a.data)
-    return out
-
-
 def stiff_part(system: SpinningSystem, modes: ModeSet) -> str:
     """Which part makes the rounding bound of the worst mode of ``modes`` (in q, eq. S.28), in
-    words: the part
-    whose entries |x_s|^T |K_s| |x_s| are the largest, and how many times the mode's own
-    stiffness |x^H K x| they are (the ratio that the rounding eps multiplies)."""
+    words, with the fix (``SpinningSystem.stiffest_part``)."""
     assert modes.rounding_bounds is not None
     j = int(np.argmax(modes.rounding_bounds))
-    x = modes.shapes[:, j]
-    mass_x, _, stiff_x = system.products(modes.spin_speed_rad_s, x)
-    own = abs(np.vdot(x, stiff_x)) or abs(np.vdot(x, mass_x)) * abs(modes.eigenvalues[j]) ** 2
-    best, name = 0.0, ""
-    for sub in system.substructures:
-        x_s = np.abs(system.expand(x, sub.name))
-        k_s = abs(sub.stiffness) + modes.spin_speed_rad_s**2 * abs(sub.stiffness_per_rad_s2)
-        value = float(x_s @ (k_s @ x_s))
-        if value > best:
-            best, name = value, sub.name
+    name, ratio = system.stiffest_part(
+        modes.spin_speed_rad_s, modes.eigenvalues[j], modes.shapes[:, j]
+    )
     return (
-        f"part '{name}' is {best / own:.1g} times stiffer than the mode it moves; fix: make it "
+        f"part '{name}' is {ratio:.1g} times stiffer than the mode it moves; fix: make it "
         "less stiff (a modulus 1e4 x its support's is rigid enough) or lighter"
     )

@@ -1,11 +1,11 @@
 """The ``cyclic`` paths: the exact harmonic blocks of a model with cyclic disks solved one by
-one (docs/theory.md, section 9, eqs. S.18-S.26, S.34-S.35).
+one (docs/theory.md, section 9, eqs. S.18-S.26, S.34).
 
 Blocks are taken by their lower frequency bound (1 - BOUND_MARGIN) f_r(k, 0) - k f_spin
 (eq. S.19) until it exceeds the modes already found; identical blocks (identical disks) are
 solved once; each block is solved by ``cyclic_blocks``. The modes are finalized and certified
-on the block-diagonal pencil of their blocks (eq. S.34), each set of twin copies once (eq.
-S.35), and left in harmonic coordinates if asked. ``cyclic`` solves the lateral block of a
+on the block-diagonal pencil of their blocks (eq. S.34) and left in harmonic coordinates if
+asked. ``cyclic`` solves the lateral block of a
 sweep on its reduced basis (eq. S.23) and raises where that is not certified, so that the
 chain's next entry, ``cyclic-exact``, solves the speed with every block in full.
 """
@@ -19,29 +19,27 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
+from spindyn.harmonics.block_pencil import expanded, full_modes, harmonic_pencil, pencil_of
+from spindyn.harmonics.decomposition import HarmonicDecomposition, harmonic_transformation
+from spindyn.infra.blas import blas_threads
 from spindyn.infra.errors import SolverError
 from spindyn.modeset import HarmonicRows, ModeSet
-from spindyn.solvers.blas import blas_threads
-from spindyn.solvers.checks import finalize_modes
+from spindyn.solvers.checks import EIGENVALUE_TOLERANCE, error_bounds, finalize_modes
 from spindyn.solvers.cyclic_blocks import (
+    COUNT_GAP,
     LATERAL_BASIS_MIN_SPEEDS,
+    MODE_MARGIN,
     TRAINING_POSITIONS,
     BlockModes,
-    LateralBasis,
     LateralRitz,
     block_modes,
-    disk_whirl_half,
-    lateral_basis,
-    lateral_block_index,
     lateral_certified,
     lateral_ritz,
     solve_small_blocks,
     stack_key,
 )
-from spindyn.solvers.harmonic import HarmonicDecomposition, harmonic_transformation
-from spindyn.solvers.harmonic_modes import full_modes, harmonic_pencil, sharper_rounding_bounds
 from spindyn.solvers.protocol import NotApplicable, Parallelism, Request
-from spindyn.solvers.twin_copies import with_twin_copies
+from spindyn.solvers.reduced import ReducedBasis
 from spindyn.system import SpinningSystem
 
 SMALL_BATCH_MAX_BLOCKS = 3
@@ -53,11 +51,10 @@ example's sweep solved 10 disk harmonics a speed where 5 reach its 45 modes)."""
 @dataclass(frozen=True)
 class Found:
     """The modes of one block at one speed: ``block`` (an index into the decomposition's
-    blocks), its twin class ``twin`` (the copies of one class hold the same arrays) and the
-    block's (lambda, shapes, rigid-body shapes) in SI units."""
+    blocks; the blocks of one twin class share the arrays of one solve) and the block's
+    (lambda, shapes, rigid-body shapes, left shapes) in SI units."""
 
     block: int
-    twin: int
     modes: BlockModes
 
 
@@ -67,7 +64,7 @@ def solve_cyclic(
     n_modes: int,
     decomposition: HarmonicDecomposition | None = None,
     *,
-    lateral: LateralBasis | None = None,
+    lateral: ReducedBasis | None = None,
     harmonic: bool = False,
 ) -> ModeSet:
     """Lowest ``n_modes`` modes at ``spin_speed_rad_s`` [rad/s] block by block (eqs. S.18-S.19).
@@ -99,20 +96,18 @@ def solve_blocks(
     dec: HarmonicDecomposition,
     spin_speed_rad_s: float,
     n_modes: int,
-    lateral: LateralBasis | None,
+    lateral: ReducedBasis | None,
     whole_half: bool = False,
 ) -> list[Found]:
     """The modes of every block that can contribute (eq. S.19), the twin copies included;
     ``whole_half``: large isotropic mixed blocks by their dense half (eq. S.21), as the
     training of the lateral basis asks."""
+    lateral_index = None if lateral is None else dec.lateral_block
     members: dict[int, list[int]] = defaultdict(list)
     for i, block in enumerate(dec.blocks):
         members[block.twin].append(i)
     bound = {t: dec.blocks[t].lower_bound_hz(spin_speed_rad_s) for t in members}
-    batched = {
-        t: stack_key(dec, t) is not None and (lateral is None or t != lateral.block)
-        for t in members
-    }
+    batched = {t: stack_key(dec, t) is not None and t != lateral_index for t in members}
     # by bound (eq. S.19); among equal bounds the blocks solved one by one first, so that the
     # small blocks after them form one batch (eq. S.26)
     kinds = sorted(members, key=lambda t: (bound[t], batched[t], t))
@@ -150,19 +145,19 @@ def solve_blocks(
             for u in batch:  # a stack with an indefinite K: its blocks one by one
                 modes = stacked.get(u) or block_modes(dec.blocks[u], spin_speed_rad_s, n_modes)
                 solved.append((u, modes))
-        elif lateral is not None and t == lateral.block:
+        elif lateral is not None and t == lateral_index:
             i += 1
             ritz = lateral_ritz(lateral, dec.blocks[t], spin_speed_rad_s)
             solved.append((t, ritz.modes))
         else:
             i += 1
             block = dec.blocks[t]
-            half = disk_whirl_half(dec, t) if block.disk >= 0 and block.conservative else None
+            half = dec.whirl_half(t) if block.disk >= 0 and block.conservative else None
             solved.append((t, block_modes(block, spin_speed_rad_s, n_modes, half, whole_half)))
         for u, modes in solved:
             lam, phi = modes[0], modes[2]
             for b in members[u]:
-                found.append(Found(b, u, modes))
+                found.append(Found(b, modes))
                 frequencies.extend((lam.imag / (2.0 * np.pi)).tolist())
                 n_rigid += phi.shape[1]
     if lateral is not None:
@@ -171,7 +166,7 @@ def solve_blocks(
             raise SolverError("cyclic: the reduced lateral block is not among the lowest modes")
         cutoff_hz = float(np.partition(np.asarray(frequencies), need - 1)[need - 1])
         k = lateral_certified(lateral, spin_speed_rad_s, ritz, cutoff_hz)
-        at = next(j for j, f in enumerate(found) if f.block == lateral.block)
+        at = next(j for j, f in enumerate(found) if f.block == lateral_index)
         lam, shapes, phi, _ = found[at].modes
         found[at] = replace(found[at], modes=(lam[:k], shapes[:, :k], phi, None))
     return found
@@ -186,7 +181,7 @@ def assemble_modes(
     harmonic: bool = False,
 ) -> ModeSet:
     """Keep the lowest modes over all blocks, finalize them on the pencil of their blocks
-    (eq. S.34; each twin class's copies once, eq. S.35), map them back q = Q y (eq. S.16)
+    (eq. S.34), map them back q = Q y (eq. S.16)
     unless ``harmonic`` (then they stay in y)."""
     rigid = [(f.block, f.modes[2]) for f in found if f.modes[2].shape[1]]
     n_rigid = sum(phi.shape[1] for _, phi in rigid)
@@ -197,22 +192,20 @@ def assemble_modes(
     chosen = np.argsort(lam_all.imag, kind="stable")[: max(n_modes - n_rigid, 0)]
     blocks = tuple(sorted({found[i].block for i in np.unique(owner[chosen])} | dict(rigid).keys()))
     pencil, first, _ = harmonic_pencil(system, dec, blocks)
-    copies = _twin_copies(found, owner, column, chosen, first) if pencil.is_conservative else None
-    solved = chosen if copies is None else chosen[copies[0] == np.arange(len(chosen))]
-    shapes = np.zeros((pencil.n_dofs, len(solved)), dtype=complex)
-    left: NDArray[np.complex128] | None = None if copies is not None else np.zeros_like(shapes)
-    for i in np.unique(owner[solved]):
-        sel = np.flatnonzero(owner[solved] == i)
+    shapes = np.zeros((pencil.n_dofs, len(chosen)), dtype=complex)
+    left: NDArray[np.complex128] | None = np.zeros_like(shapes)
+    for i in np.unique(owner[chosen]):
+        sel = np.flatnonzero(owner[chosen] == i)
         local, local_left = found[i].modes[1], found[i].modes[3]
         start = first[found[i].block]
         rows = slice(start, start + local.shape[0])
-        shapes[rows, sel] = local[:, column[solved[sel]]]
+        shapes[rows, sel] = local[:, column[chosen[sel]]]
         if left is None:
             continue
         if local_left is not None:
-            left[rows, sel] = local_left[:, column[solved[sel]]]
+            left[rows, sel] = local_left[:, column[chosen[sel]]]
         elif dec.blocks[found[i].block].conservative:  # y = x (eq. S.29)
-            left[rows, sel] = local[:, column[solved[sel]]]
+            left[rows, sel] = local[:, column[chosen[sel]]]
         else:
             left = None  # a damped block solved without them: checks computes them all
     rigid_shapes = np.zeros((pencil.n_dofs, n_rigid))
@@ -223,49 +216,46 @@ def assemble_modes(
     modes = finalize_modes(
         pencil,
         spin_speed_rad_s,
-        lam_all[solved],
+        lam_all[chosen],
         shapes,
-        n_modes if copies is None else None,
+        n_modes,
         solver="cyclic",
         rigid_shapes=rigid_shapes,
         left_shapes=left if left is not None and not pencil.is_conservative else None,
     )
-    if copies is not None:
-        modes = with_twin_copies(modes, lam_all[chosen], *copies)
     in_y = replace(modes, coordinates=HarmonicRows(blocks, pencil.coordinates))
     in_y = sharper_rounding_bounds(system, in_y)
     return in_y if harmonic else full_modes(system, in_y)
 
 
-def _twin_copies(
-    found: Sequence[Found],
-    owner: NDArray[np.int64],
-    column: NDArray[np.int64],
-    chosen: NDArray[np.int64],
-    first: dict[int, int],
-) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64]] | None:
-    """(representative, row shift, block rows) of ``twin_copies.with_twin_copies`` for the
-    ``chosen`` columns, or None if none is a copy of another: a column is a copy where its
-    entry of ``found`` is of the twin class of an earlier entry (eq. S.35), whose same column
-    is then chosen too (equal eigenvalues, sorted stably)."""
-    source = np.arange(len(found))
-    seen: dict[int, int] = {}
-    for i, f in enumerate(found):
-        source[i] = seen.setdefault(f.twin, i)
-    entries = owner[chosen]
-    if np.all(source[entries] == entries):
-        return None
-    offsets = np.cumsum([0, *(len(f.modes[0]) for f in found)])
-    position = np.full(offsets[-1], -1, dtype=np.int64)
-    position[chosen] = np.arange(len(chosen))
-    representative = position[offsets[source[entries]] + column[chosen]]
-    if np.any(representative < 0):
-        return None
-    block_of = np.array([first.get(f.block, -1) for f in found], dtype=np.int64)
-    size_of = np.array([f.modes[1].shape[0] for f in found], dtype=np.int64)
-    row_shift = block_of[entries] - block_of[source[entries]]
-    block_rows = np.stack([block_of[source[entries]], size_of[source[entries]]], axis=1)
-    return representative, row_shift, block_rows
+def sharper_rounding_bounds(system: SpinningSystem, modes: ModeSet) -> ModeSet:
+    """``modes`` (in harmonic coordinates) with the rounding bound of every mode whose bound
+    from the group sums exceeds ``EIGENVALUE_TOLERANCE`` computed again in q, from the mode
+    expanded there (eq. S.28): the group-sum bound of eq. S.34 is an upper bound of it, up to
+    15 times higher for a mode that moves a stiff part on a soft support."""
+    if modes.coordinates is None or modes.rounding_bounds is None or modes.error_bounds is None:
+        return modes
+    worse = np.flatnonzero(modes.rounding_bounds > EIGENVALUE_TOLERANCE)
+    if not len(worse):
+        return modes
+    _, basis = pencil_of(system, modes.coordinates)
+    x = expanded(basis, modes.shapes[:, worse])
+    y = None if modes.left_shapes is None else expanded(basis, modes.left_shapes[:, worse])
+    rounding, _ = error_bounds(
+        system,
+        modes.spin_speed_rad_s,
+        modes.eigenvalues[worse],
+        x,
+        modes.residuals[worse],
+        y,
+        conservative=system.is_conservative,
+    )
+    sharper = np.minimum(rounding, modes.rounding_bounds[worse])
+    rounding_all = modes.rounding_bounds.copy()
+    error_all = modes.error_bounds.copy()
+    error_all[worse] += sharper - rounding_all[worse]
+    rounding_all[worse] = sharper
+    return replace(modes, rounding_bounds=rounding_all, error_bounds=error_all)
 
 
 def train_lateral_basis(
@@ -274,27 +264,33 @@ def train_lateral_basis(
     spin_speeds_rad_s: Sequence[float],
     n_modes: int,
     harmonic: bool = False,
-) -> tuple[LateralBasis | None, dict[int, ModeSet]]:
+) -> tuple[ReducedBasis | None, dict[int, ModeSet]]:
     """Reduced basis of the lateral block for a sweep (eq. S.23) and the full solves made
     for it: the speeds at ``TRAINING_POSITIONS`` of the sorted sweep are solved with every
-    block in full; their global cut-offs fix how many lateral half-shapes each contributes.
+    block in full; the lateral modes below each one's global cut-off and ``MODE_MARGIN`` more
+    span it.
     Returns (basis or None, {index into spin_speeds_rad_s: ModeSet}); None if the sweep has
     fewer than ``LATERAL_BASIS_MIN_SPEEDS`` speeds or no isotropic conservative lateral block.
     """
     speeds = np.asarray(spin_speeds_rad_s, dtype=float)
-    index = lateral_block_index(decomposition)
+    index = decomposition.lateral_block
     if len(speeds) < LATERAL_BASIS_MIN_SPEEDS or index is None:
         return None, {}
     order = np.argsort(speeds, kind="stable")
     picks = sorted({int(order[round(p * (len(speeds) - 1))]) for p in TRAINING_POSITIONS})
-    solved, training = {}, []
+    block = decomposition.blocks[index]
+    assert block.whirl is not None
+    solved, snapshots = {}, []
     with blas_threads(1):
         for i in picks:
             found = solve_blocks(decomposition, speeds[i], n_modes, None, whole_half=True)
             solved[i] = assemble_modes(system, decomposition, speeds[i], n_modes, found, harmonic)
             lam, shapes, _, _ = next(f.modes for f in found if f.block == index)
-            training.append((lam.imag, shapes, float(solved[i].frequencies_hz[-1])))
-    return lateral_basis(decomposition, training), solved
+            cutoff_rad_s = 2.0 * np.pi * float(solved[i].frequencies_hz[-1]) * (1.0 + COUNT_GAP)
+            keep = min(int(np.sum(lam.imag <= cutoff_rad_s)) + MODE_MARGIN, len(lam))
+            scaled_shapes = shapes[:, :keep] * block.weights[:, None]
+            snapshots.append(block.whirl.half_coordinates(scaled_shapes))
+    return ReducedBasis.spanning(block.whirl, np.hstack(snapshots)), solved
 
 
 CYCLIC_PARALLEL_MIN_DOFS = 5000
@@ -309,7 +305,7 @@ class CyclicState:
     the speeds solved in full while training it."""
 
     decomposition: HarmonicDecomposition
-    lateral: LateralBasis | None
+    lateral: ReducedBasis | None
     trained: dict[float, ModeSet]
 
 

@@ -10,15 +10,20 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from spindyn.harmonics.decomposition import (
+    SMALL_BLOCK_MAX_DOFS,
+    HarmonicBlock,
+    HarmonicDecomposition,
+)
 from spindyn.infra.errors import SolverError
 from spindyn.infra.memo import remember
 from spindyn.modeset import RIGID_BODY_LIMIT_RAD_S
-from spindyn.pencil import ParametricPencil, dense
-from spindyn.solvers.harmonic import SMALL_BLOCK_MAX_DOFS, HarmonicBlock, HarmonicDecomposition
+from spindyn.pencil import FIXED_PARTS, ParametricPencil, dense
 from spindyn.solvers.kernel import damped_modes, dense_modes, hermitian_modes
 from spindyn.solvers.reduced import ReducedBasis, count_below
 from spindyn.solvers.sparse import krylov_modes
@@ -34,10 +39,6 @@ BlockModes = tuple[
 ]
 """(lambda, shapes in SI units (m, k), rigid-body shapes (m, r), left shapes (m, k) or None) of
 one block; None: the block is conservative (y = x) or its path gives none."""
-
-
-def _no_rigid(block: HarmonicBlock) -> NDArray[np.float64]:
-    return np.zeros((block.size, 0))
 
 
 def half_modes(
@@ -78,7 +79,7 @@ def block_modes(
     if block.conservative and half is not None and dense_half:
         whirl = half_modes(half, spin_speed_rad_s, n_modes)
         if whirl is not None and whirl[0][0] >= RIGID_BODY_LIMIT_RAD_S:
-            return (1j * whirl[0]).astype(complex), back @ whirl[1], _no_rigid(block), None
+            return (1j * whirl[0]).astype(complex), back @ whirl[1], np.zeros((block.size, 0)), None
     left = None
     if block.size <= DENSE_BLOCK_MAX_DOFS:
         m_s, d_s, k_s = (dense(a) for a in scaled.at(spin_speed_rad_s))
@@ -90,47 +91,6 @@ def block_modes(
     else:
         lam, shapes, rigid = krylov_modes(scaled, spin_speed_rad_s, n_modes)
     return lam[:n_modes], back @ shapes[:, :n_modes], back @ rigid, left
-
-
-def disk_whirl_half(dec: HarmonicDecomposition, index: int) -> ParametricPencil | None:
-    """The whirl half of single-disk block ``index`` (harmonic 1 <= k < n/2: its (cos_k,
-    sin_k) parts of every ring-kind group are the quarter-turn pairs, eq. S.21), made on first
-    use; None if the block does not commute with the turn."""
-    block = dec.blocks[index]
-    if block.whirl is not None:
-        return block.whirl
-    return remember(dec.memo, ("whirl", block.twin), lambda: _disk_half(dec, block))
-
-
-def _disk_half(dec: HarmonicDecomposition, block: HarmonicBlock) -> ParametricPencil | None:
-    disk = dec.disks[block.disk] if block.disk >= 0 else None
-    n = 0 if disk is None else disk.fourier.shape[0]
-    if disk is None or not (1 <= block.harmonic and 2 * block.harmonic < n):
-        return None
-    where = np.full(dec.n_dofs, -1, dtype=np.int64)
-    where[disk.coordinates.ravel()] = np.arange(disk.coordinates.size)
-    local = where[block.coordinates]  # group * n + part of each coordinate
-    if not np.all(local >= 0):
-        return None
-    position = {int(c): i for i, c in enumerate(local.tolist())}
-    first = np.flatnonzero(local % n % 2 == 1)  # cos_k parts (2k - 1); sin_k is part + 1
-    second = np.array([position.get(int(local[i]) + 1, -1) for i in first], np.int64)
-    if not len(first) or np.any(second < 0):
-        return None
-    return block.scaled.whirl_half(first, second, np.full(len(first), 2, dtype=np.int64))
-
-
-@dataclass(frozen=True)
-class SmallStack:
-    """Small conservative blocks of one size solved together (eq. S.26): their (half)
-    scaled matrices stacked, (b, h, h), the whirl bases (b, m, h) or None, the weights (b, m)."""
-
-    mass: NDArray[np.complex128]
-    gyroscopic_per_rad_s: NDArray[np.complex128]
-    stiffness: NDArray[np.complex128]
-    stiffness_per_rad_s2: NDArray[np.complex128]
-    basis: NDArray[np.complex128] | None
-    weights: NDArray[np.float64]
 
 
 def _small_form(block: HarmonicBlock) -> ParametricPencil | None:
@@ -151,19 +111,21 @@ def stack_key(dec: HarmonicDecomposition, index: int) -> tuple[int, bool, bool] 
     return block.size, block.whirl is not None, bool(np.any(dense(form.gyroscopic_per_rad_s)))
 
 
-def _stacked(dec: HarmonicDecomposition, indices: tuple[int, ...]) -> SmallStack:
-    def make() -> SmallStack:
-        forms = [_small_form(dec.blocks[i]) for i in indices]
-        parts = [[dense(a).astype(complex) for a in f.fixed_parts] for f in forms if f is not None]
-        halves = [dec.blocks[i].whirl is not None for i in indices]
-        return SmallStack(
-            mass=np.stack([p[0] for p in parts]),
-            gyroscopic_per_rad_s=np.stack([p[2] for p in parts]),
-            stiffness=np.stack([p[3] for p in parts]),
-            stiffness_per_rad_s2=np.stack([p[4] for p in parts]),
-            basis=np.stack([f.basis for f in forms if f]) if all(halves) else None,
-            weights=np.stack([dec.blocks[i].weights for i in indices]),
-        )
+def _stacked(
+    dec: HarmonicDecomposition, indices: tuple[int, ...]
+) -> tuple[ParametricPencil, NDArray[np.float64]]:
+    """Small conservative blocks of one key solved together (eq. S.26): the pencil of their
+    (half) scaled matrices stacked, (b, h, h), with their whirl bases (b, m, h) or None, and
+    their Jacobi weights (b, m)."""
+
+    def make() -> tuple[ParametricPencil, NDArray[np.float64]]:
+        blocks = [dec.blocks[i] for i in indices]
+        forms = [f for f in map(_small_form, blocks) if f is not None]
+        cols = zip(*[[dense(a).astype(complex) for a in f.fixed_parts] for f in forms], strict=True)
+        fixed: dict[str, Any] = dict(zip(FIXED_PARTS, map(np.stack, cols), strict=True))
+        whirl = all(b.whirl is not None for b in blocks)
+        basis = np.stack([f.basis for f in forms]) if whirl else None
+        return ParametricPencil(**fixed, basis=basis), np.stack([b.weights for b in blocks])
 
     return remember(dec.memo, ("stack", indices), make)
 
@@ -181,22 +143,17 @@ def solve_small_blocks(
             groups[key].append(index)
     out: dict[int, BlockModes] = {}
     for (m, half, _), members in groups.items():
-        st = _stacked(dec, tuple(members))
-        found = hermitian_modes(
-            st.mass,
-            spin_speed_rad_s * st.gyroscopic_per_rad_s,
-            st.stiffness + spin_speed_rad_s**2 * st.stiffness_per_rad_s2,
-            n_modes,
-            both_signs=half,
-        )
+        stack, weights = _stacked(dec, tuple(members))
+        mass, gyro, stiffness = stack.at(spin_speed_rad_s)
+        found = hermitian_modes(mass, gyro, stiffness, n_modes, both_signs=half)
         if found is None:
             continue
         mu, y = found
         omega = np.abs(1.0 / np.where(mu == 0, np.inf, mu))
-        x = y if st.basis is None else st.basis @ y
+        x = y if stack.basis is None else stack.basis @ y
         if half:
             x = np.where((mu < 0)[:, None, :], x.conj(), x)
-        x = x / st.weights[:, :, None]
+        x = x / weights[:, :, None]
         for j, index in enumerate(members):
             if omega[j, 0] >= RIGID_BODY_LIMIT_RAD_S and np.isfinite(omega[j, -1]):
                 out[index] = (1j * omega[j], x[j], np.zeros((m, 0)), None)
@@ -223,62 +180,6 @@ so that a mode exactly at the cut-off is counted and P(omega_c) is not singular 
 
 
 @dataclass(frozen=True)
-class LateralBasis:
-    """The reduced basis of the isotropic lateral block of a cyclic sweep (eq. S.23).
-
-    Attributes
-    ----------
-    block : index of the lateral block in ``HarmonicDecomposition.blocks``.
-    basis : the reduced basis on the block's whirl half (its ``full`` pencil).
-    """
-
-    block: int
-    basis: ReducedBasis
-
-
-def lateral_block_index(decomposition: HarmonicDecomposition) -> int | None:
-    """The conservative isotropic mixed block with a whirl half (eq. S.21), or None."""
-    for i, block in enumerate(decomposition.blocks):
-        if block.disk < 0 and block.whirl is not None and block.conservative and block.twin == i:
-            return i
-    return None
-
-
-def half_coordinates(
-    half: ParametricPencil, shapes: NDArray[np.complex128]
-) -> NDArray[np.complex128]:
-    """Half coordinates y of scaled block shapes: x = P y (forward) or conj(P y) (backward),
-    eq. S.21. Since P^T P = 0, P^H x vanishes for a backward shape and P^H conj(x) for a
-    forward one."""
-    forward = half.basis.conj().T @ shapes
-    backward = half.basis.conj().T @ shapes.conj()
-    pick = np.linalg.norm(forward, axis=0) >= np.linalg.norm(backward, axis=0)
-    return np.where(pick[None, :], forward, backward)
-
-
-def lateral_basis(
-    decomposition: HarmonicDecomposition,
-    training: Sequence[tuple[NDArray[np.float64], NDArray[np.complex128], float]],
-) -> LateralBasis | None:
-    """The reduced basis of the lateral block from full solves at training speeds (eq. S.23):
-    per speed (the block's frequencies omega [rad/s] ascending, its shapes in SI units (m, k),
-    the global cut-off there [Hz]); the lateral modes below the cut-off and ``MODE_MARGIN``
-    more span it."""
-    index = lateral_block_index(decomposition)
-    if index is None or not training:
-        return None
-    block = decomposition.blocks[index]
-    assert block.whirl is not None
-    snapshots = []
-    for omega, shapes, cutoff_hz in training:
-        wanted = int(np.sum(omega <= 2.0 * np.pi * cutoff_hz * (1.0 + COUNT_GAP)))
-        keep = min(wanted + MODE_MARGIN, len(omega))
-        scaled_shapes = shapes[:, :keep] * block.weights[:, None]
-        snapshots.append(half_coordinates(block.whirl, scaled_shapes))
-    return LateralBasis(index, ReducedBasis.spanning(block.whirl, np.hstack(snapshots)))
-
-
-@dataclass(frozen=True)
 class LateralRitz:
     """Every Ritz mode of the lateral block at one speed, lowest first: signed omega [rad/s]
     (< 0: backward) and unit shapes on the half, and the block's modes in SI units."""
@@ -289,22 +190,27 @@ class LateralRitz:
 
 
 def lateral_ritz(
-    lateral: LateralBasis, block: HarmonicBlock, spin_speed_rad_s: float
+    lateral: ReducedBasis, block: HarmonicBlock, spin_speed_rad_s: float
 ) -> LateralRitz:
     """The Ritz modes of the lateral block's reduced basis (eq. S.23), for the cut-off of the
     speed to certify (``lateral_certified``)."""
-    found = lateral.basis.half_modes(spin_speed_rad_s)
+    found = lateral.half_modes(spin_speed_rad_s)
     if found is None or abs(found[0][0]) < RIGID_BODY_LIMIT_RAD_S:
         raise SolverError("cyclic: the reduced lateral block is not definite")
     signed, y = found
-    x = lateral.basis.full.basis @ y
+    x = lateral.full.basis @ y
     x[:, signed < 0] = x[:, signed < 0].conj()
-    modes = (1j * np.abs(signed)).astype(complex), block.scaled.basis @ x, _no_rigid(block), None
+    modes = (
+        (1j * np.abs(signed)).astype(complex),
+        block.scaled.basis @ x,
+        np.zeros((block.size, 0)),
+        None,
+    )
     return LateralRitz(signed, y, modes)
 
 
 def lateral_certified(
-    lateral: LateralBasis, spin_speed_rad_s: float, ritz: LateralRitz, cutoff_hz: float
+    lateral: ReducedBasis, spin_speed_rad_s: float, ritz: LateralRitz, cutoff_hz: float
 ) -> int:
     """How many of the lowest Ritz modes are certified on the full half (eqs. S.24-S.25):
     with omega_c = 2 pi cutoff_hz (1 + COUNT_GAP) and k the Ritz frequencies <= omega_c, the
@@ -320,7 +226,7 @@ def lateral_certified(
     omega = np.abs(signed)
     omega_c = 2.0 * np.pi * cutoff_hz * (1.0 + COUNT_GAP)
     k = int(np.searchsorted(omega, omega_c, side="right"))
-    half = lateral.basis.full
+    half = lateral.full
     if k == len(omega):
         raise SolverError("cyclic: the reduced lateral basis does not reach the cut-off")
     if k and np.max(half.residual(spin_speed_rad_s, 1j * signed[:k], y[:, :k])) > RITZ_RESIDUAL:

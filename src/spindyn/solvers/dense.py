@@ -24,6 +24,7 @@ import numpy as np
 import scipy.linalg as sla
 from numpy.typing import NDArray
 
+from spindyn.infra.errors import SolverError
 from spindyn.modeset import ModeSet
 from spindyn.pencil import dense
 from spindyn.solvers.checks import finalize_modes
@@ -158,15 +159,6 @@ def solve_state_space(
     )
 
 
-def _fits(system: SpinningSystem) -> NotApplicable | None:
-    if system.n_dofs > DENSE_MAX_DOFS:
-        return NotApplicable(
-            f"{system.n_dofs} DOF is above the dense limit of {DENSE_MAX_DOFS} DOF "
-            "(use 'cyclic', 'reduced' or 'sparse')"
-        )
-    return None
-
-
 class DenseSolver(PerSpeedPath):
     """Registry entry ``dense`` (``solve_dense``)."""
 
@@ -179,7 +171,12 @@ class DenseSolver(PerSpeedPath):
         request: Request,
         n_workers: int = 1,
     ) -> NotApplicable | None:
-        return _fits(system)
+        if system.n_dofs > DENSE_MAX_DOFS:
+            return NotApplicable(
+                f"{system.n_dofs} DOF is above the dense limit of {DENSE_MAX_DOFS} DOF "
+                "(use 'cyclic', 'reduced' or 'sparse')"
+            )
+        return None
 
     def solve(
         self, system: SpinningSystem, spin_speed_rad_s: float, request: Request, state: Any
@@ -187,7 +184,7 @@ class DenseSolver(PerSpeedPath):
         return solve_dense(system, spin_speed_rad_s, request.n_modes)
 
 
-class DenseQRSolver(PerSpeedPath):
+class DenseQRSolver(DenseSolver):
     """Registry entry ``dense-qr`` (``solve_state_space``, the paper's method)."""
 
     name = "dense-qr"
@@ -201,7 +198,7 @@ class DenseQRSolver(PerSpeedPath):
     ) -> NotApplicable | None:
         if np.any(system.mass.diagonal() <= 0):
             return NotApplicable("M is singular (a massless DOF): QR needs M^-1")
-        return _fits(system)
+        return super().prepare(system, spin_speeds_rad_s, request, n_workers)
 
     def solve(
         self, system: SpinningSystem, spin_speed_rad_s: float, request: Request, state: Any
@@ -209,6 +206,4 @@ class DenseQRSolver(PerSpeedPath):
         try:
             return solve_state_space(system, spin_speed_rad_s, request.n_modes)
         except (np.linalg.LinAlgError, sla.LinAlgError) as exc:
-            from spindyn.infra.errors import SolverError
-
             raise SolverError(f"dense-qr: {exc}") from None

@@ -8,8 +8,9 @@ every path, and ``spindyn.solvers.sweep`` falls back along the chain of ``regist
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal, Protocol
+from typing import Any, Protocol
 
+from spindyn.infra.streamed import How
 from spindyn.modeset import ModeSet
 from spindyn.system import SpinningSystem
 
@@ -35,7 +36,7 @@ class NotApplicable:
     reason: str
 
 
-Parallelism = Literal["processes", "threads", "serial", "sweep"]
+Parallelism = How
 """How the speeds of one path are shared out: forked processes (GIL-bound small blocks),
 threads (sparse factorisations release the GIL), serial, or the path solves the whole sweep
 itself in ``prepare`` (a reduced basis)."""

@@ -19,10 +19,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from spindyn.infra.blas import blas_threads
 from spindyn.infra.errors import SolverError
 from spindyn.modeset import ModeSet
 from spindyn.pencil import ParametricPencil, dense
-from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.checks import certify, finalize_modes
 from spindyn.solvers.kernel import dense_modes, hermitian_modes, negative_eigenvalues
 from spindyn.solvers.protocol import NotApplicable, Parallelism, Request

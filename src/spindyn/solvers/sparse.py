@@ -51,10 +51,6 @@ KrylovModes = tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.f
 """(lambda Im > 0 ascending, shapes (n, k), rigid-body shapes (n, r)), scaled coordinates."""
 
 
-def _norm1(mat: sp.spmatrix) -> float:
-    return float(abs(mat).sum(axis=0).max()) if mat.nnz else 0.0
-
-
 def _orthonormal_extension(
     basis: NDArray[np.float64], size: int, block: NDArray[np.float64]
 ) -> NDArray[np.float64]:
@@ -109,7 +105,7 @@ def krylov_modes(
     except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
         raise SolverError(f"sparse: Q(sigma) = K + sigma D + sigma^2 M: {exc}") from None
     vel_shifted = sp.csr_matrix(velocity + sigma * mass)
-    norm_m, norm_k = _norm1(mass), _norm1(stiffness)
+    norm_m, norm_k = float(spla.norm(mass, 1)), float(spla.norm(stiffness, 1))
     # scale of the velocity half so both halves of z have comparable norms
     omega_scale = np.sqrt(norm_k / norm_m) if norm_m > 0 and norm_k > 0 else 1.0
     conservative = scaled.is_conservative

@@ -15,24 +15,20 @@ from __future__ import annotations
 
 import contextlib
 import math
-import multiprocessing
-from collections import deque
 from collections.abc import Callable, Generator, Iterator, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
+from spindyn.harmonics.block_pencil import full_modes
+from spindyn.infra import streamed
 from spindyn.infra.errors import ModelError, SolverError
-from spindyn.infra.processes import worker_pool
+from spindyn.infra.streamed import in_order
 from spindyn.infra.units import rad_s_to_rpm
 from spindyn.modeset import Attempt, ModeSet
-from spindyn.pencil import JACOBI_FLOOR
 from spindyn.solvers import registry
-from spindyn.solvers.blas import blas_threads
 from spindyn.solvers.checks import EIGENVALUE_TOLERANCE, agreement, certify, stiff_part
-from spindyn.solvers.harmonic_modes import full_modes
 from spindyn.solvers.protocol import NotApplicable, Request, Solver
 from spindyn.solvers.registry import SOLVER_NAMES
 from spindyn.system import SpinningSystem
@@ -42,22 +38,12 @@ __all__ = ["SOLVER_NAMES", "Progress", "iter_sweep_modes", "sweep_modes"]
 Progress = Callable[[int, int], None]
 """progress(n_done, n_total), called as speeds are certified."""
 
-PROCESS_MIN_SPEEDS_PER_WORKER = 8
-"""Below this many speeds per worker a process pool costs more than it saves."""
-
-STREAM_WINDOW_BYTES = 64 * 2**20
-"""Mode shapes (bytes, ``shape_bytes``) a streamed sweep solves ahead of the speed it hands
-over: at most 2 n_workers + 1 chunks in flight, each of at most this / (2 n_workers + 1)."""
-
 FMAX_WINDOW_MIN_SPEEDS = 64
 """Fewest speeds per window of a ``max_frequency_hz`` sweep (each window re-does the
 solver's once-per-sweep set-up for its passes with more modes)."""
 
 LIBRARY_ERRORS = (np.linalg.LinAlgError, ValueError, ZeroDivisionError, FloatingPointError)
 """What a numerical library raises for a singular or non-finite problem: a path's failure."""
-
-_WORKER_SOLVE: Callable[[float], Any] | None = None
-"""The per-speed solve a forked worker inherits (set in the parent just before forking)."""
 
 
 @dataclass(frozen=True)
@@ -66,10 +52,6 @@ class Failed:
 
     spin_speed_rad_s: float
     attempts: tuple[Attempt, ...]
-
-    @property
-    def reasons(self) -> str:
-        return "; ".join(f"{a.solver}: {a.reason}" for a in self.attempts)
 
 
 def sweep_modes(
@@ -123,7 +105,7 @@ def iter_sweep_modes(
     """The certified ModeSet of each speed [rad/s], in the order of the speeds, as soon as it
     and every speed before it are certified (eq. S.32).
 
-    The workers run ahead of the caller by at most ``STREAM_WINDOW_BYTES`` of shapes, so that
+    The workers run ahead of the caller by at most ``streamed.WINDOW_BYTES`` of shapes, so that
     memory does not grow with the number of speeds and the caller's post-processing of one
     speed overlaps the solving of the next.
 
@@ -157,7 +139,7 @@ def iter_sweep_modes(
     if solver not in registry.CHAINS:
         raise ValueError(f"unknown solver {solver!r}; choose one of {SOLVER_NAMES}")
     speeds = [float(w) for w in spin_speeds_rad_s]
-    _check_finite(system, speeds)
+    system.check_solvable(speeds)
     if max_frequency_hz is None:
         request = Request(
             n_modes=int(n_modes), harmonic_shapes=harmonic_shapes, n_accurate=n_accurate
@@ -165,7 +147,7 @@ def iter_sweep_modes(
         yield from _stream(system, speeds, request, solver, n_workers, progress, finish, first)
         return
     per_speed = shape_bytes(system, n_modes)
-    size = max(FMAX_WINDOW_MIN_SPEEDS, STREAM_WINDOW_BYTES // per_speed)
+    size = max(FMAX_WINDOW_MIN_SPEEDS, streamed.WINDOW_BYTES // per_speed)
     for start in range(0, len(speeds), size):
         window = speeds[start : start + size]
         for j, modes in enumerate(
@@ -179,37 +161,6 @@ def iter_sweep_modes(
 def shape_bytes(system: SpinningSystem, n_modes: int) -> int:
     """Bytes of one speed's complex mode shapes."""
     return 16 * max(system.n_dofs, 1) * max(int(n_modes), 1)
-
-
-def _check_finite(system: SpinningSystem, speeds: list[float]) -> None:
-    """Nothing non-finite reaches a numerical library: the speeds, the pencil's matrices, its
-    speed terms' coefficients at every speed and the pencil at the ends of the range."""
-    if not all(math.isfinite(w) for w in speeds):
-        raise SolverError("spin speeds must be finite")
-    if not system.parts_are_finite:
-        raise SolverError(
-            "the model's matrices hold a non-finite entry (an input too large or too small "
-            "for double precision?)"
-        )
-    bad = next((w for w in speeds if not system.coefficients_are_finite_at(w)), None)
-    if bad is not None:
-        raise SolverError(f"a bearing coefficient is not finite at {rad_s_to_rpm(bad):.6g} rpm")
-    span, top, low = system.jacobi_span
-    if span > 1.0 / JACOBI_FLOOR:
-        where = f"{rad_s_to_rpm(min(speeds)):.6g} ... {rad_s_to_rpm(max(speeds)):.6g} rpm"
-        raise SolverError(
-            f"no solver path can solve the modes at {where}: the diagonal stiffness and mass "
-            f"of '{system.dofs[top]}' are {span:.1g} times those of '{system.dofs[low]}' "
-            f"(> {1 / JACOBI_FLOOR:g}), more than double precision holds in one model; fix: "
-            "make the stiff part less stiff (E x 1e4 of its support's is rigid enough) or the "
-            "heavy part lighter"
-        )
-    for w in sorted({min(speeds), max(speeds)}) if speeds else []:
-        if not system.is_finite_at(w):
-            raise SolverError(
-                f"the model's matrices hold a non-finite entry at {rad_s_to_rpm(w):.6g} rpm "
-                "(an input too large or too small for double precision?)"
-            )
 
 
 def _fmax_sweep(
@@ -295,7 +246,7 @@ class Chain:
                 if isinstance(state, NotApplicable):
                     attempts.append(Attempt(name, False, f"not applicable: {state.reason}"))
                     continue
-            modes, reason = _checked(path, state, self.system, self.request, w)
+            modes, reason = _attempt(path.solve, self.system, w, self.request, state)
             if modes is None:
                 attempts.append(Attempt(name, False, reason))
                 continue
@@ -321,35 +272,27 @@ class Chain:
         return Failed(w, tuple(attempts))
 
 
-def _prepared(
-    path: Solver, system: SpinningSystem, speeds: list[float], request: Request, n_workers: int
-) -> Any:
-    """The path's per-sweep state, or ``NotApplicable`` with the reason its preparation
-    failed (a singular or non-finite problem is the path's failure, not an escape)."""
-    try:
-        with np.errstate(all="ignore"):
-            return path.prepare(system, speeds, request, n_workers)
-    except SolverError as exc:
-        return NotApplicable(str(exc))
-    except ModelError:
-        raise
-    except LIBRARY_ERRORS as exc:
-        return NotApplicable(f"{type(exc).__name__}: {exc}")
-
-
-def _checked(
-    path: Solver, state: Any, system: SpinningSystem, request: Request, w: float
-) -> tuple[ModeSet | None, str]:
-    """One speed by one path: (modes, ""), or (None, the reason the path failed)."""
+def _attempt(step: Callable[..., Any], *args: Any) -> tuple[Any, str]:
+    """(what one step of a path returns, ""), or (None, the reason it failed): a singular or
+    non-finite problem is the path's failure, not an escape; bad input (a speed outside a
+    bearing's table) is raised, since no other path helps."""
     try:
         with np.errstate(all="ignore"):  # an overflow is caught by the certification
-            return path.solve(system, w, request, state), ""
+            return step(*args), ""
     except SolverError as exc:
         return None, str(exc)
     except ModelError:
-        raise  # bad input (a speed outside a bearing's table): no other path helps
+        raise
     except LIBRARY_ERRORS as exc:
         return None, f"{type(exc).__name__}: {exc}"
+
+
+def _prepared(
+    path: Solver, system: SpinningSystem, speeds: list[float], request: Request, n_workers: int
+) -> Any:
+    """The path's per-sweep state, or ``NotApplicable`` with the reason it failed."""
+    state, reason = _attempt(path.prepare, system, speeds, request, n_workers)
+    return NotApplicable(reason) if reason else state
 
 
 def _stream(
@@ -373,7 +316,7 @@ def _stream(
     how = chain.path.parallelism(system, request) if chain.path is not None else "serial"
     failed: list[Failed] = []
     per_speed = shape_bytes(system, request.n_modes)
-    for i, result in enumerate(_in_order(how, one, speeds, n_workers, per_speed)):
+    for i, result in enumerate(in_order(how, one, speeds, n_workers, per_speed, _for_pipe)):
         if isinstance(result, Failed):
             failed.append(result)
         elif not failed:
@@ -381,89 +324,18 @@ def _stream(
         if progress is not None:
             progress(i + 1, len(speeds))
     if failed:
-        one_failed = failed[0]
+        first_failed = failed[0]
+        reasons = "; ".join(f"{a.solver}: {a.reason}" for a in first_failed.attempts)
         raise SolverError(
             "no solver path certified the modes at "
-            f"{rad_s_to_rpm(one_failed.spin_speed_rad_s):.6g} rpm ({len(failed)} of "
-            f"{len(speeds)} speeds failed): {one_failed.reasons}"
+            f"{rad_s_to_rpm(first_failed.spin_speed_rad_s):.6g} rpm ({len(failed)} of "
+            f"{len(speeds)} speeds failed): {reasons}"
         )
 
 
-def _in_order(
-    how: str,
-    one: Callable[[float], Any],
-    speeds: list[float],
-    n_workers: int,
-    per_speed: int,
-) -> Iterator[Any]:
-    """``one(w)`` of every speed, in order, solved as the path parallelises (``how``), at most
-    ``STREAM_WINDOW_BYTES`` of shapes (``per_speed`` bytes a speed) ahead of the caller."""
-    processes = how == "processes" and n_workers >= 2 and _fork_available()
-    processes = processes and len(speeds) >= PROCESS_MIN_SPEEDS_PER_WORKER * n_workers
-    threads = how == "threads" and n_workers >= 2 and len(speeds) > 1
-    if not (processes or threads):
-        # small cyclic blocks: multi-threaded BLAS only adds overhead on them
-        with blas_threads(1 if how == "processes" else None):
-            for w in speeds:
-                yield one(w)
-        return
-    in_flight = 2 * n_workers + 1
-    cap = max(1, STREAM_WINDOW_BYTES // (in_flight * per_speed))
-    chunks = _chunks(speeds, n_workers, cap) if processes else [[w] for w in speeds]
-    with contextlib.ExitStack() as stack:
-        stack.enter_context(blas_threads(1))
-        submit: Callable[[list[float]], Future[list[Any]]]
-        if processes:
-            global _WORKER_SOLVE
-            _WORKER_SOLVE = one  # inherited by the workers forked next
-            stack.callback(_forget_worker_solve)
-            pool = stack.enter_context(worker_pool(n_workers))
-            submit = lambda c: pool.submit(_solve_in_worker, c)  # noqa: E731
-        else:
-            threads_pool = stack.enter_context(ThreadPoolExecutor(n_workers))
-            submit = lambda c: threads_pool.submit(lambda: [one(w) for w in c])  # noqa: E731
-        pending = deque(submit(c) for c in chunks[:in_flight])
-        # a caller that stops early (an error, Ctrl-C) waits for no speed not yet started
-        stack.callback(lambda: [future.cancel() for future in pending])
-        queued = iter(chunks[in_flight:])
-        while pending:
-            results = pending.popleft().result()
-            following = next(queued, None)
-            if following is not None:
-                pending.append(submit(following))
-            yield from results
-
-
-def _chunks(speeds: list[float], n_workers: int, cap: int) -> list[list[float]]:
-    """Contiguous chunks of ``speeds``, each a quarter of the speeds left per worker pair, at
-    most ``cap`` and at least 2 (guided self-scheduling): few round trips at the start, and a
-    last chunk small enough that the caller's post-processing after it is short."""
-    out, at = [], 0
-    while at < len(speeds):
-        left = len(speeds) - at
-        size = max(min(cap, math.ceil(left / (2 * n_workers))), min(2, left))
-        out.append(speeds[at : at + size])
-        at += size
-    return out
-
-
-def _forget_worker_solve() -> None:
-    global _WORKER_SOLVE
-    _WORKER_SOLVE = None
-
-
-def _fork_available() -> bool:
-    return "fork" in multiprocessing.get_all_start_methods()
-
-
-def _solve_in_worker(spin_speeds_rad_s: list[float]) -> list[Any]:
-    """The speeds' results, the modes without D x where their energy signs are kept: what
-    the parent does not need does not go through the pipe."""
-    assert _WORKER_SOLVE is not None
-    out = []
-    for w in spin_speeds_rad_s:
-        modes = _WORKER_SOLVE(w)
-        if isinstance(modes, ModeSet) and modes.energy_signs is not None:
-            modes = replace(modes, velocity_shapes=None)
-        out.append(modes)
-    return out
+def _for_pipe(modes: Any) -> Any:
+    """What a forked worker sends back of a speed: the modes without D x where their energy
+    signs are kept (the parent does not need it)."""
+    if isinstance(modes, ModeSet) and modes.energy_signs is not None:
+        return replace(modes, velocity_shapes=None)
+    return modes

@@ -20,15 +20,15 @@ from numpy.typing import NDArray
 from scipy.sparse.csgraph import connected_components
 
 from spindyn.dofs import RIGID_NODE, THETA_X, THETA_Y, U, V
-from spindyn.infra.memo import remember
-from spindyn.pencil import FIXED_PARTS, SYMMETRY_TOLERANCE, ParametricPencil, jacobi_weights
-from spindyn.solvers.blas import blas_threads
-from spindyn.solvers.circulant import (
+from spindyn.harmonics.circulant import (
     CyclicDisk,
     real_fourier_matrix,
     row_scale,
     transform,
 )
+from spindyn.infra.blas import blas_threads
+from spindyn.infra.memo import remember
+from spindyn.pencil import FIXED_PARTS, SYMMETRY_TOLERANCE, ParametricPencil, jacobi_weights
 from spindyn.substructures.disk import DiskSubstructure
 from spindyn.system import SpinningSystem
 
@@ -163,6 +163,47 @@ class HarmonicDecomposition:
     def basis(self) -> sp.csc_matrix:
         """The whole orthogonal Q, q = Q y (eq. S.16)."""
         return self.basis_columns(np.arange(self.n_dofs))
+
+    @property
+    def lateral_block(self) -> int | None:
+        """The conservative isotropic mixed block with a whirl half (eq. S.21), or None."""
+        for i, block in enumerate(self.blocks):
+            if (
+                block.disk < 0
+                and block.whirl is not None
+                and block.conservative
+                and block.twin == i
+            ):
+                return i
+        return None
+
+    def whirl_half(self, index: int) -> ParametricPencil | None:
+        """The whirl half of block ``index`` (eq. S.21): the one made with the decomposition,
+        or for a larger single-disk block of harmonic 1 <= k < n/2 (its (cos_k, sin_k) parts
+        of every ring-kind group are the quarter-turn pairs) made on first use; None if the
+        block does not commute with the turn."""
+        block = self.blocks[index]
+        if block.whirl is not None or block.disk < 0:
+            return block.whirl
+        return remember(self.memo, ("whirl", block.twin), lambda: _disk_half(self, block))
+
+
+def _disk_half(dec: HarmonicDecomposition, block: HarmonicBlock) -> ParametricPencil | None:
+    disk = dec.disks[block.disk]
+    n = disk.fourier.shape[0]
+    if not (1 <= block.harmonic and 2 * block.harmonic < n):
+        return None
+    where = np.full(dec.n_dofs, -1, dtype=np.int64)
+    where[disk.coordinates.ravel()] = np.arange(disk.coordinates.size)
+    local = where[block.coordinates]  # group * n + part of each coordinate
+    if not np.all(local >= 0):
+        return None
+    position = {int(c): i for i, c in enumerate(local.tolist())}
+    first = np.flatnonzero(local % n % 2 == 1)  # cos_k parts (2k - 1); sin_k is part + 1
+    second = np.array([position.get(int(local[i]) + 1, -1) for i in first], np.int64)
+    if not len(first) or np.any(second < 0):
+        return None
+    return block.scaled.whirl_half(first, second, np.full(len(first), 2, dtype=np.int64))
 
 
 def _cyclic_disks(system: SpinningSystem) -> list[CyclicDisk]:

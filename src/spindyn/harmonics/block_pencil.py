@@ -34,11 +34,10 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from spindyn.assembly import block_diagonal
+from spindyn.harmonics.decomposition import HarmonicDecomposition, harmonic_transformation
 from spindyn.infra.memo import remember
-from spindyn.modeset import HarmonicRows, ModeSet
+from spindyn.modeset import HarmonicRows, ModeSet, peak_phase
 from spindyn.pencil import FIXED_PARTS, ParametricPencil, SpeedTerm, real_times
-from spindyn.solvers.checks import EIGENVALUE_TOLERANCE, error_bounds, peak_phase
-from spindyn.solvers.harmonic import HarmonicDecomposition, harmonic_transformation
 from spindyn.system import SpinningSystem
 
 
@@ -268,36 +267,6 @@ def full_modes(system: SpinningSystem, modes: ModeSet) -> ModeSet:
         velocity_shapes=in_q(modes.velocity_shapes),
         coordinates=None,
     )
-
-
-def sharper_rounding_bounds(system: SpinningSystem, modes: ModeSet) -> ModeSet:
-    """``modes`` (in harmonic coordinates) with the rounding bound of every mode whose bound
-    from the group sums exceeds ``EIGENVALUE_TOLERANCE`` computed again in q, from the mode
-    expanded there (eq. S.28): the group-sum bound of eq. S.34 is an upper bound of it, up to
-    15 times higher for a mode that moves a stiff part on a soft support."""
-    if modes.coordinates is None or modes.rounding_bounds is None or modes.error_bounds is None:
-        return modes
-    worse = np.flatnonzero(modes.rounding_bounds > EIGENVALUE_TOLERANCE)
-    if not len(worse):
-        return modes
-    _, basis = pencil_of(system, modes.coordinates)
-    x = expanded(basis, modes.shapes[:, worse])
-    y = None if modes.left_shapes is None else expanded(basis, modes.left_shapes[:, worse])
-    rounding, _ = error_bounds(
-        system,
-        modes.spin_speed_rad_s,
-        modes.eigenvalues[worse],
-        x,
-        modes.residuals[worse],
-        y,
-        conservative=system.is_conservative,
-    )
-    sharper = np.minimum(rounding, modes.rounding_bounds[worse])
-    rounding_all = modes.rounding_bounds.copy()
-    error_all = modes.error_bounds.copy()
-    error_all[worse] += sharper - rounding_all[worse]
-    rounding_all[worse] = sharper
-    return replace(modes, rounding_bounds=rounding_all, error_bounds=error_all)
 
 
 def mass_and_gyroscopic(
