@@ -149,3 +149,25 @@ def test_the_package_functions_are_not_shadowed_by_submodules():
         "(spindyn.modes, spindyn.stability)"
     )
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+MODULE_MAX_LINES = 500
+"""No module of the package is longer (issue 21: small modules, each one idea)."""
+
+SOLVER_LAYER_MAX_LINES = 2500
+"""The solver layer (``solvers/``: the paths, the kernel, the certification and the chain
+runner) stays readable in one sitting (issue 21: it was 4.4k lines in 19 files)."""
+
+
+def _lines(path: Path) -> int:
+    return len(path.read_text(encoding="utf-8").splitlines())
+
+
+def test_no_module_is_over_the_line_limit() -> None:
+    long = {str(p.relative_to(SRC)): _lines(p) for p in SRC.rglob("*.py")}
+    assert not {p: n for p, n in long.items() if n > MODULE_MAX_LINES}
+
+
+def test_the_solver_layer_is_within_its_line_budget() -> None:
+    total = sum(_lines(p) for p in (SRC / "spindyn" / "solvers").rglob("*.py"))
+    assert 0 < total <= SOLVER_LAYER_MAX_LINES, total
