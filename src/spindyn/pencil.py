@@ -180,7 +180,7 @@ class ParametricPencil:
     @cached_property
     def parts_are_finite(self) -> bool:
         """Whether every entry of every fixed part and speed-term matrix is finite."""
-        return all(_finite(a) for a in (*self.fixed_parts, *(t.matrix for t in self.speed_terms)))
+        return all(_finite(a) for a in self.matrices)
 
     def coefficients_are_finite_at(self, spin_speed_rad_s: float) -> bool:
         """Whether every speed term's coefficient c_j(Omega) is finite."""
@@ -227,6 +227,20 @@ class ParametricPencil:
         """The span of the Jacobi weights of K0 and M and where it lies (``jacobi_span``)."""
         return jacobi_span(self.stiffness.diagonal(), self.mass.diagonal())
 
+    def map(self, f: Callable[[Matrix], Matrix], basis: Matrix = None) -> ParametricPencil:
+        """The pencil of f(A) for every matrix A of this one (fixed parts and speed terms), the
+        same speed dependence, with the map back ``basis``."""
+        return ParametricPencil(
+            **{name: f(getattr(self, name)) for name in FIXED_PARTS},
+            speed_terms=tuple(replace(t, matrix=f(t.matrix)) for t in self.speed_terms),
+            basis=basis,
+        )
+
+    @property
+    def matrices(self) -> tuple[Matrix, ...]:
+        """Every matrix: M, C, G1, K0, K2, then each speed term's."""
+        return (*self.fixed_parts, *(t.matrix for t in self.speed_terms))
+
     def scaled(self) -> ParametricPencil:
         """The congruent pencil W^-1 P W^-1 in Jacobi-scaled coordinates x_hat = W x
         (eq. S.10): same eigenvalues, every diagonal stiffness ~1; x = ``basis`` x_hat
@@ -243,11 +257,7 @@ class ParametricPencil:
                 return sp.csr_matrix(scale @ a @ scale)
             return inv[:, None] * np.asarray(a) * inv[None, :]
 
-        return ParametricPencil(
-            **{name: congruent(getattr(self, name)) for name in FIXED_PARTS},
-            speed_terms=tuple(replace(t, matrix=congruent(t.matrix)) for t in self.speed_terms),
-            basis=scale,
-        )
+        return self.map(congruent, basis=scale)
 
     def project(self, basis: NDArray[Any]) -> ParametricPencil:
         """V^H P V on a basis V (n, r), real or complex: the Galerkin projection (eq. S.12), a
@@ -257,11 +267,7 @@ class ParametricPencil:
         def projected(a: Matrix) -> NDArray[Any]:
             return dense(v_h @ (a @ basis))
 
-        return ParametricPencil(
-            **{name: projected(getattr(self, name)) for name in FIXED_PARTS},
-            speed_terms=tuple(replace(t, matrix=projected(t.matrix)) for t in self.speed_terms),
-            basis=basis,
-        )
+        return self.map(projected, basis=basis)
 
     def whirl_half(
         self, first: NDArray[np.int64], second: NDArray[np.int64], family: NDArray[np.int64]

@@ -1,4 +1,4 @@
-"""The transformed matrices of a harmonic decomposition reordered block by block (docs/theory.md,
+"""The transformed pencil of a harmonic decomposition reordered block by block (docs/theory.md,
 eq. S.18): each independent block a diagonal range, read without copying the rest; the
 blocks' Jacobi weights (eq. S.10) and whether each is conservative, for all blocks at once."""
 
@@ -10,37 +10,36 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from spindyn.pencil import SYMMETRY_TOLERANCE, jacobi_weights
+from spindyn.pencil import SYMMETRY_TOLERANCE, ParametricPencil, jacobi_weights
 
 
 @dataclass(frozen=True)
 class BlockDiagonal:
-    """The transformed matrices with y reordered block by block (eq. S.18): block b is the
-    diagonal range ``starts[b]:starts[b + 1]`` of ``matrices``, its coordinates in y
+    """The transformed pencil with y reordered block by block (eq. S.18): block b is the
+    diagonal range ``starts[b]:starts[b + 1]`` of its matrices, its coordinates in y
     ``order[starts[b]:starts[b + 1]]`` (ascending)."""
 
     order: NDArray[np.int64]
     starts: NDArray[np.int64]
-    matrices: tuple[sp.csr_matrix, ...]
+    pencil: ParametricPencil
 
     @classmethod
     def of(
-        cls, transformed: list[sp.csr_matrix], labels: NDArray[np.int64], n_blocks: int
+        cls, transformed: ParametricPencil, labels: NDArray[np.int64], n_blocks: int
     ) -> BlockDiagonal:
         order = np.argsort(labels, kind="stable")
         starts = np.searchsorted(labels[order], np.arange(n_blocks + 1))
-        return cls(order, starts, tuple(_permuted(m, order) for m in transformed))
+        return cls(order, starts, transformed.map(lambda m: _permuted(m, order)))
 
-    def block(
-        self, b: int, matrices: tuple[sp.csr_matrix, ...] | None = None
-    ) -> tuple[sp.csr_matrix, ...]:
-        """Block b of the five matrices (of ``matrices`` if given, same ordering)."""
+    def block(self, b: int, pencil: ParametricPencil | None = None) -> ParametricPencil:
+        """Block b of the reordered pencil (of ``pencil`` if given, same ordering), every
+        speed term kept (those that do not touch the block empty)."""
         lo, hi = int(self.starts[b]), int(self.starts[b + 1])
-        return tuple(_diagonal_block(m, lo, hi) for m in matrices or self.matrices)
+        return (pencil or self.pencil).map(lambda m: _diagonal_block(m, lo, hi))
 
-    def jacobi(self) -> tuple[NDArray[np.float64], tuple[sp.csr_matrix, ...]]:
-        """Jacobi weights w and W^-1 A W^-1 of every block at once (eq. S.10), in this order."""
-        w = jacobi_weights(self.matrices[3].diagonal(), self.matrices[0].diagonal())
+    def jacobi(self) -> tuple[NDArray[np.float64], ParametricPencil]:
+        """Jacobi weights w and W^-1 P W^-1 of every block at once (eq. S.10), in this order."""
+        w = jacobi_weights(self.pencil.stiffness.diagonal(), self.pencil.mass.diagonal())
         inv = 1.0 / w
 
         def scaled(m: sp.csr_matrix) -> sp.csr_matrix:
@@ -49,21 +48,21 @@ class BlockDiagonal:
             out.eliminate_zeros()
             return out
 
-        return w, tuple(scaled(m) for m in self.matrices)
+        return w, self.pencil.map(scaled)
 
-    def conservative(self, roles: list[str]) -> NDArray[np.bool_]:
+    def conservative(self) -> NDArray[np.bool_]:
         """Whether each block is conservative (its own part of eq. S.2): no damping (and no
         velocity speed term), K0, K2 and the stiffness speed terms symmetric and G1 skew,
         each to SYMMETRY_TOLERANCE of the block's largest entry (``pencil.is_symmetric`` of
-        the block); ``roles``: the role of each speed-term matrix after the five."""
-        _, damping, gyro, k0, k2, *terms = self.matrices
-        out = _block_max(damping, self.starts) == 0
-        checks = [(k0, 1.0), (k2, 1.0), (gyro, -1.0)]
-        for mat, role in zip(terms, roles, strict=True):
-            if role == "velocity":
-                out &= _block_max(mat, self.starts) == 0
+        the block)."""
+        p = self.pencil
+        out = _block_max(p.damping, self.starts) == 0
+        checks = [(p.stiffness, 1.0), (p.stiffness_per_rad_s2, 1.0), (p.gyroscopic_per_rad_s, -1.0)]
+        for term in p.speed_terms:
+            if term.role == "velocity":
+                out &= _block_max(term.matrix, self.starts) == 0
             else:
-                checks.append((mat, 1.0))
+                checks.append((term.matrix, 1.0))
         for mat, sign in checks:
             gap = _block_max(sp.csr_matrix(mat - sign * mat.T), self.starts)
             out &= gap <= SYMMETRY_TOLERANCE * _block_max(mat, self.starts)

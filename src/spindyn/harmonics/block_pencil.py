@@ -37,7 +37,7 @@ from spindyn.assembly import block_diagonal
 from spindyn.harmonics.decomposition import HarmonicDecomposition, harmonic_transformation
 from spindyn.infra.memo import remember
 from spindyn.modeset import HarmonicRows, ModeSet, peak_phase
-from spindyn.pencil import FIXED_PARTS, ParametricPencil, SpeedTerm, real_times
+from spindyn.pencil import FIXED_PARTS, ParametricPencil, real_times
 from spindyn.system import SpinningSystem
 
 
@@ -49,19 +49,18 @@ class GroupSums:
         coordinates, the DOF itself otherwise.
     part : (n_dofs,) Fourier part p of each disk coordinate (-1 off the disks).
     disk : (n_dofs,) disk of each coordinate (-1 off the disks).
-    absolute : P^T |A| P of M, C, G1, K0, K2 (n_groups x n_groups).
-    terms : P^T |A_j| P of each speed term's matrix.
+    absolute : the pencil of the group sums P^T |A| P of M, C, G1, K0, K2 and of each speed
+        term's matrix (n_groups x n_groups).
     """
 
     group: NDArray[np.int64]
     part: NDArray[np.int64]
     disk: NDArray[np.int64]
-    absolute: tuple[sp.csr_matrix, ...]
-    terms: tuple[sp.csr_matrix, ...] = ()
+    absolute: ParametricPencil
 
     @property
     def n_groups(self) -> int:
-        return int(self.absolute[0].shape[0])
+        return self.absolute.n_dofs
 
 
 def group_sums(system: SpinningSystem, dec: HarmonicDecomposition) -> GroupSums:
@@ -86,9 +85,11 @@ def group_sums(system: SpinningSystem, dec: HarmonicDecomposition) -> GroupSums:
     def summed(a: sp.spmatrix) -> sp.csr_matrix:
         return sp.csr_matrix(indicator.T @ abs(sp.csr_matrix(a)) @ indicator)
 
-    absolute = tuple(summed(a) for a in system.fixed_parts)
-    terms = tuple(summed(term.matrix) for term in system.speed_terms)
-    return GroupSums(group, part, disk_of, absolute, terms)
+    absolute = ParametricPencil(
+        **{name: summed(getattr(system, name)) for name in FIXED_PARTS},
+        speed_terms=tuple(replace(t, matrix=summed(t.matrix)) for t in system.speed_terms),
+    )
+    return GroupSums(group, part, disk_of, absolute)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -112,8 +113,6 @@ class HarmonicPencil(ParametricPencil):
     group_of_row: NDArray[np.int64]
     group_factor: NDArray[np.float64]
     sums: GroupSums
-    every_term: tuple[SpeedTerm, ...] = ()
-    """The full model's speed terms, in the order of ``sums.terms``."""
 
     @property
     def jacobi_weights(self) -> NDArray[np.float64]:  # type: ignore[override]
@@ -145,18 +144,18 @@ class HarmonicPencil(ParametricPencil):
         abs_lambda: NDArray[np.float64],
     ) -> NDArray[np.float64]:
         """Upper bound of |y_q|^T (|lambda|^2 |M| + |lambda| |D| + |K|) |x_q| in q (eq. S.34)."""
-        a_m, a_c, a_g, a_k0, a_k2 = self.sums.absolute
+        a = self.sums.absolute
         u = self.group_moduli(shapes)
         v = u if left_shapes is shapes else self.group_moduli(left_shapes)
         om = abs(spin_speed_rad_s)
-        out = abs_lambda**2 * (a_m @ u) + a_k0 @ u + om**2 * (a_k2 @ u)
-        d_u = a_c @ u + om * (a_g @ u)
-        for term, a_j in zip(self.every_term, self.sums.terms, strict=True):
+        out = abs_lambda**2 * (a.mass @ u) + a.stiffness @ u + om**2 * (a.stiffness_per_rad_s2 @ u)
+        d_u = a.damping @ u + om * (a.gyroscopic_per_rad_s @ u)
+        for term in a.speed_terms:
             c_j = abs(float(term.coefficient(spin_speed_rad_s)))
             if term.role == "velocity":
-                d_u = d_u + c_j * (a_j @ u)
+                d_u = d_u + c_j * (term.matrix @ u)
             else:
-                out = out + c_j * (a_j @ u)
+                out = out + c_j * (term.matrix @ u)
         out = out + abs_lambda * d_u
         return np.asarray(np.einsum("ij,ij->j", v, out))
 
@@ -217,7 +216,6 @@ def _harmonic_pencil(
         group_of_row=sums.group[coordinates],
         group_factor=factor,
         sums=sums,
-        every_term=system.speed_terms,
     )
     return pencil, first, basis
 

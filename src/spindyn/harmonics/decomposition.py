@@ -326,19 +326,20 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
     mass_scale = scales["mass"]
     for name in ("gyroscopic_per_rad_s", "stiffness_per_rad_s2"):
         scales[name] = np.maximum(scales[name], mass_scale)
-    transformed, errors = [], []
+    fixed, errors = {}, []
     for name in MATRIX_FIELDS:
-        mat, err = transform(getattr(system, name), disks, scales[name])
-        transformed.append(mat)
+        fixed[name], err = transform(getattr(system, name), disks, scales[name])
         errors.append(err)
+    terms = []
     for term in system.speed_terms:
         mat, err = transform(term.matrix, disks, row_scale(term.matrix, disks))
-        transformed.append(mat)
+        terms.append(replace(term, matrix=mat))
         errors.append(err)
+    transformed = ParametricPencil(**fixed, speed_terms=tuple(terms))
     coupling = max(errors)
     if not coupling <= COUPLING_TOLERANCE:  # NaN included
         return None
-    pattern = sum(abs(m) for m in transformed) + sp.eye(n)
+    pattern = sum(abs(m) for m in transformed.matrices) + sp.eye(n)
     n_blocks, labels = connected_components(pattern, directed=False)
     if n_blocks <= 1:
         return None
@@ -382,16 +383,14 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
     diagonal = BlockDiagonal.of(transformed, labels, n_blocks)
     starts = diagonal.starts
     weights, scaled_all = diagonal.jacobi()
-    conservative = diagonal.conservative([term.role for term in system.speed_terms])
-    n_fixed = len(FIXED_PARTS)
+    conservative = diagonal.conservative()
 
-    def pencil_of(mats: tuple[sp.csr_matrix, ...], basis: sp.spmatrix | None = None):
-        """The block's pencil from its fixed parts and speed-term matrices, the terms that
-        do not touch it left out; and the indices of the terms kept."""
-        kept = tuple(j for j, m in enumerate(mats[n_fixed:]) if m.nnz)
-        terms = tuple(replace(system.speed_terms[j], matrix=mats[n_fixed + j]) for j in kept)
-        fixed = dict(zip(FIXED_PARTS, mats[:n_fixed], strict=True))
-        return ParametricPencil(**fixed, speed_terms=terms, basis=basis), kept
+    def touching(block: ParametricPencil, basis: sp.spmatrix | None = None):
+        """The block's pencil with the speed terms that do not touch it left out, and the
+        indices of the terms kept."""
+        kept = tuple(j for j, t in enumerate(block.speed_terms) if t.matrix.nnz)
+        terms = tuple(block.speed_terms[j] for j in kept)
+        return replace(block, speed_terms=terms, basis=basis), kept
 
     blocks: list[HarmonicBlock] = []
     candidates: dict[tuple, list[int]] = defaultdict(list)
@@ -404,7 +403,8 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
         d, k = np.unique(y_disk[coords]), np.unique(y_harm[coords])
         single = len(d) == 1 and len(k) == 1 and d[0] >= 0
         disk_id, harm = (int(d[0]), int(k[0])) if single else (-1, -1)
-        mats = diagonal.block(b)
+        whole = diagonal.block(b)
+        mats = whole.matrices
         key = (len(coords), harm, tuple(m.nnz for m in mats))
         twin = next((t for t in candidates[key] if _same(block_mats[t], mats)), b)
         if twin == b:
@@ -412,13 +412,13 @@ def _harmonic_transformation(system: SpinningSystem) -> HarmonicDecomposition | 
             block_mats[b] = mats
             block_weights[b] = weights[starts[b] : starts[b + 1]].copy()
             inverse = sp.diags(1.0 / block_weights[b])
-            scaling[b] = pencil_of(diagonal.block(b, scaled_all), inverse)[0]
+            scaling[b] = touching(diagonal.block(b, scaled_all), inverse)[0]
             rest[b] = _rest_frequency_hz(scaling[b].fixed_parts) if single else 0.0
         whirl = None
         if b == twin and len(coords) <= (SMALL_BLOCK_MAX_DOFS if single else WHIRL_BLOCK_MAX_DOFS):
             found = pairs(coords)
             whirl = None if found is None else scaling[b].whirl_half(*found)
-        pencil, kept = pencil_of(mats)
+        pencil, kept = touching(whole)
         blocks.append(
             HarmonicBlock(
                 coordinates=coords,
