@@ -23,8 +23,8 @@ from spindyn.elements.materials import Material
 from spindyn.infra.errors import ModelError
 from spindyn.solvers.dense import solve_state_space
 from spindyn.substructures.base import make_substructure
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
-from spindyn.synthesis import synthesize
+from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.synthesis import disk_only_system, synthesize
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 ALUMINIUM = Material(72e9, 0.34, 2750.0, "aluminium")

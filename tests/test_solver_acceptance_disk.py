@@ -25,7 +25,8 @@ from solver_acceptance import certification_failures, relative_difference
 from spindyn.elements.materials import Material
 from spindyn.modal.disk_descriptors import disk_mode_descriptor
 from spindyn.solvers.sweep import sweep_modes
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
+from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.synthesis import disk_only_system
 
 B, A, H = 15e-3, 47.5e-3, 0.8e-3
 E, NU, RHO = 72e9, 0.34, 2750.0

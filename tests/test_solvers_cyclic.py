@@ -27,8 +27,8 @@ from spindyn.solvers.dense import solve_state_space
 from spindyn.solvers.protocol import Request
 from spindyn.solvers.sparse import CONVERGED_RESIDUAL
 from spindyn.solvers.sweep import sweep_modes
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
-from spindyn.synthesis import synthesize, tie_nodes
+from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.synthesis import disk_only_system, synthesize, tie_nodes
 
 REPO = pathlib.Path(__file__).resolve().parents[1]
 ALUMINIUM = Material(72e9, 0.34, 2750.0)

@@ -40,7 +40,8 @@ def clamped_disk_modes():
     """One disk clamped to a fixed hub: the frequencies balanced modes must fall on."""
     from factories import ALUMINIUM
     from spindyn.elements.materials import Material
-    from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
+    from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+    from spindyn.synthesis import disk_only_system
 
     disk = build_disk(
         "d", DiskGeometry(15e-3, 47.5e-3, 0.8e-3), Material(**ALUMINIUM), DiskMesh(2, 16)

@@ -23,6 +23,7 @@ from spindyn.floating_frame import by_part, floating_frames, frame_shift
 from spindyn.infra.errors import ModelError
 from spindyn.pencil import SpeedTerm
 from spindyn.substructures.base import Substructure, Tie, tie_nodes
+from spindyn.substructures.disk import RIGID_KINDS, DiskSubstructure
 from spindyn.system import SpinningSystem
 
 __all__ = [
@@ -401,3 +402,9 @@ def _canonical_block(block: sp.spmatrix) -> sp.csr_matrix:
         out = out.copy()
         out.sum_duplicates()
     return out
+
+
+def disk_only_system(disks: Sequence[DiskSubstructure]) -> SpinningSystem:
+    """Disks clamped to a fixed, non-moving hub: every rigid DOF fixed (paper Fig. 8(a))."""
+    fixed = [ref for d in disks for ref in fix_node(d.name, -1, RIGID_KINDS)]
+    return synthesize(list(disks), ties=(), fixed=fixed)

@@ -9,7 +9,6 @@ prestress (spindyn.elements.membrane). The matrices follow eqs. D.8-D.10, E.3, P
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
 
@@ -34,8 +33,6 @@ from spindyn.elements.materials import Material
 from spindyn.elements.membrane import membrane_forces
 from spindyn.infra.errors import ModelError
 from spindyn.substructures.base import Substructure
-from spindyn.synthesis import fix_node, synthesize
-from spindyn.system import SpinningSystem
 
 RIGID_KINDS: tuple[str, ...] = INTERFACE_KINDS
 """The disk's part-level DOFs (paper X_D, Y_D, Z_D, theta_x, theta_y), first in its DofMap."""
@@ -459,12 +456,6 @@ def renamed_disk(disk: DiskSubstructure, name: str) -> DiskSubstructure:
     nt = disk.mesh.n_circumferential
     dofs = DofMap.build(name, disk.mesh.n_radial * nt, DISK_NODAL_KINDS, rigid_kinds=RIGID_KINDS)
     return replace(disk, name=name, dofs=dofs)
-
-
-def disk_only_system(disks: Sequence[DiskSubstructure]) -> SpinningSystem:
-    """Disks clamped to a fixed, non-moving hub: every rigid DOF fixed (paper Fig. 8(a))."""
-    fixed = [ref for d in disks for ref in fix_node(d.name, -1, RIGID_KINDS)]
-    return synthesize(list(disks), ties=(), fixed=fixed)
 
 
 def check_resolves_nodal_diameters(disk: DiskSubstructure, nodal_diameters: int) -> None:
