@@ -160,3 +160,24 @@ def test_the_null_space_of_a_free_free_chain_is_its_rigid_translation():
     lam, _, rigid = kernel.dense_modes(mass, np.zeros((2, 2)), stiffness, 2, True)
     np.testing.assert_allclose(lam.imag, [np.sqrt(5.0 * (1 + 1 / 3))], rtol=1e-12)
     assert rigid.shape == (2, 1)
+
+
+@pytest.mark.parametrize("smallest", [0.0, 1e-14, 1e-11, 1e-9, 1e-6])
+def test_the_null_space_counts_exactly_the_numerically_zero_stiffnesses(smallest):
+    """A stiffness with planted eigenvalues (Jacobi-scaled already: unit diagonal mass, K's
+    diagonal ~1) keeps as null vectors those below NULL_SPACE_RELATIVE_TOLERANCE of the
+    largest (1e-10) with a Rayleigh quotient below the rigid-body limit, whichever way the
+    kernel decides that none is (the inertia count) or finds them (eigh): two directions at
+    ``smallest`` times the largest, the rest between 0.5 and 2."""
+    rng = np.random.default_rng(7)
+    n = 40
+    q, _ = np.linalg.qr(rng.standard_normal((n, n)))
+    values = np.concatenate([[smallest, smallest], rng.uniform(0.5, 2.0, n - 2)])
+    stiffness = (q * values) @ q.T
+    mass = np.eye(n) * 1e6  # the planted directions' frequencies far below the limit
+    null = kernel.stiffness_null_space(stiffness, mass)
+    expected = 2 if smallest <= kernel.NULL_SPACE_RELATIVE_TOLERANCE * values.max() else 0
+    assert null.shape == (n, expected)
+    if expected:
+        np.testing.assert_allclose(null.T @ mass @ null, np.eye(2), atol=1e-10)
+        np.testing.assert_allclose(np.linalg.norm(stiffness @ null), 0.0, atol=1e-8)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
@@ -29,7 +30,7 @@ from spindyn.harmonics.circulant import (
 )
 from spindyn.infra.blas import blas_threads
 from spindyn.infra.memo import remember
-from spindyn.pencil import FIXED_PARTS, ParametricPencil
+from spindyn.pencil import FIXED_PARTS, ParametricPencil, dense
 from spindyn.substructures.disk import DiskSubstructure
 from spindyn.system import SpinningSystem
 
@@ -96,6 +97,13 @@ class HarmonicBlock:
     @property
     def size(self) -> int:
         return len(self.coordinates)
+
+    @cached_property
+    def dense_scaled(self) -> ParametricPencil:
+        """``scaled`` with dense matrices (made on first use): a small block's pencil at each
+        speed is then a sum of arrays, not of sparse matrices (a damped block carries every
+        bearing-coefficient term)."""
+        return self.scaled.map(dense, basis=self.scaled.basis)
 
     def lower_bound_hz(self, spin_speed_rad_s: float) -> float:
         """(1 - BOUND_MARGIN) f_r(k, 0) - k f_spin [Hz] (eq. S.19): the lowest fixed-frame

@@ -82,7 +82,7 @@ def block_modes(
             return (1j * whirl[0]).astype(complex), back @ whirl[1], np.zeros((block.size, 0)), None
     left = None
     if block.size <= DENSE_BLOCK_MAX_DOFS:
-        m_s, d_s, k_s = (dense(a) for a in scaled.at(spin_speed_rad_s))
+        m_s, d_s, k_s = block.dense_scaled.at(spin_speed_rad_s)
         if block.conservative:
             lam, shapes, rigid = dense_modes(m_s, d_s, k_s, n_modes, True)
         else:  # the left vectors come with the solve (eq. S.29), y = W^-1 y_hat as x

@@ -295,6 +295,12 @@ def stiffness_null_space(
     k = 0.5 * (stiffness + stiffness.T)
     weights = jacobi_weights(np.diag(k), np.diag(mass))
     scaled = k / np.outer(weights, weights)
+    # no eigenvalue within twice the tolerance of any bound on the largest (the infinity
+    # norm): none is small, by the inertia of scaled -/+ t I (Sylvester), without the eigh
+    t = 2.0 * NULL_SPACE_RELATIVE_TOLERANCE * float(np.abs(scaled).sum(axis=1).max(initial=0))
+    shift = t * np.eye(len(k))
+    if t > 0 and negative_eigenvalues(scaled - shift) == negative_eigenvalues(scaled + shift):
+        return np.zeros((len(k), 0))
     values, vectors = sla.eigh(scaled, check_finite=False)
     # |values|: past a critical speed K(Omega) is indefinite, and its negative eigenvalues are
     # softened waves, not rigid-body modes
