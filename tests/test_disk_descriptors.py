@@ -9,7 +9,8 @@ from oracles.annular_plate import lowest_state_space_frequencies
 from spindyn.dofs import RIGID_NODE, THETA_X, THETA_Y, W_R, W_R_THETA, W_THETA, W
 from spindyn.elements.materials import Material
 from spindyn.modal.disk_descriptors import disk_mode_descriptor
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
+from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.synthesis import disk_only_system
 
 GEOMETRY = DiskGeometry(0.015, 0.0475, 0.8e-3)
 DISK = build_disk(

@@ -16,9 +16,8 @@ from spindyn.substructures.disk import (
     DiskMesh,
     build_disk,
     check_resolves_nodal_diameters,
-    disk_only_system,
 )
-from spindyn.synthesis import synthesize, tie_nodes
+from spindyn.synthesis import disk_only_system, synthesize, tie_nodes
 
 GEOMETRY = DiskGeometry(0.015, 0.0475, 0.8e-3)
 MATERIAL = Material(72e9, 0.34, 2750.0)

@@ -15,7 +15,8 @@ from oracles.annular_plate import (
 from spindyn.elements.materials import Material
 from spindyn.elements.membrane import membrane_forces
 from spindyn.modal.disk_descriptors import disk_mode_descriptor
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
+from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.synthesis import disk_only_system
 
 B, A, H = 0.015, 0.0475, 0.8e-3
 E, NU, RHO = 72e9, 0.34, 2750.0

@@ -11,7 +11,8 @@ from oracles.annular_plate import bessel_frequencies_hz
 from spindyn.elements import annular_sector as sector
 from spindyn.elements.materials import Material
 from spindyn.modal.disk_descriptors import disk_mode_descriptor
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
+from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.synthesis import disk_only_system
 
 A_M, H_M = 0.0475, 0.8e-3
 ALUMINIUM = Material(72e9, 0.34, 2750.0, "disk aluminium")

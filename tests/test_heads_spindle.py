@@ -13,7 +13,7 @@ from factories import EXAMPLES
 from spindyn.analyses.forced import direct_receptance
 from spindyn.analyses.heads_frf import head_receptance, head_vector
 from spindyn.analyses.heads_reduced import sweep_head_modes
-from spindyn.analyses.heads_refine import REFINED_BOUND
+from spindyn.analyses.heads_refine import REFINE_ABOVE
 from spindyn.model.build import Model
 from spindyn.model.loader import read_model_data, validate_model_data
 from spindyn.model.overrides import apply_overrides
@@ -66,9 +66,9 @@ def test_reduced_path_matches_the_whole_model(damped, rpm):
     # to the certification's tolerance (eq. S.28) and better: QZ is good to ~1e-9 here
     np.testing.assert_allclose(ours.eigenvalues.imag, ref.imag, rtol=1e-7)
     np.testing.assert_allclose(ours.eigenvalues.real, ref.real, atol=1e-8 * np.abs(ref).max())
-    # the modes are refined until their first-order error bound (eq. S.28) is below
-    # REFINED_BOUND (eq. H.9), two decades under the certification's tolerance
-    assert ours.error_bounds.max() <= REFINED_BOUND
+    # a cluster whose first-order error bound (eq. S.28) is above REFINE_ABOVE (half the
+    # certification's tolerance) is refined (eq. H.9) until it is below REFINED_BOUND
+    assert ours.error_bounds.max() <= REFINE_ABOVE
     assert np.any(ours.damping_ratios > 1e-6)  # the dashpot damps some modes
 
 

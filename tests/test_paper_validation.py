@@ -20,7 +20,8 @@ from spindyn.analyses.studies import study_variants
 from spindyn.elements.materials import Material
 from spindyn.model.overrides import model_from_data, read_raw_model
 from spindyn.results import ModalResult
-from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk, disk_only_system
+from spindyn.substructures.disk import DiskGeometry, DiskMesh, build_disk
+from spindyn.synthesis import disk_only_system
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 HDD = EXAMPLES / "hdd_3disk.toml"

@@ -188,7 +188,7 @@ def with_divergence(
     residuals = system.residual(w, lam, x)
     left = system.left_eigenvectors(w, lam, x)
     rounding, from_residual = error_bounds(
-        system, w, lam, x, residuals, left, conservative=False, products=(mass_x, vel)
+        system, w, lam, x, residuals, left, conservative=False, products=(mass_x, vel, stiff)
     )
     n_rigid = int(modes.is_rigid_body.sum())
     order = np.argsort(np.abs(lam), kind="stable")

@@ -1,15 +1,17 @@
 """Exact inverse iteration on a model with heads (docs/heads.md, eq. H.9): the reduced basis'
 modes refined cluster by cluster with the exact resolvent of ``heads_resolvent``.
 
-A damped model is certified by the first-order error bound of eq. S.28, residual times the
-mode's condition ||W x|| ||W y|| / |lambda y^H P' x|; on the HDD model a hub mode's condition
-is 1e7-1e10 (its Jacobi norm is the stiff hub's), so its residual must reach ~1e-15, which
-no reduced basis gives. Block inverse iteration X <- P(sigma)^-1 P'(sigma) X at one shift per
+A damped model is certified by the first-order error bound of eq. S.28, |y|^T |r| /
+|lambda y^H P' x|; on the HDD model the reduced basis leaves it at 1e-7 to 7e-6 (the actual
+errors are 1e-14 to 1e-11), close enough to the tolerance of 1e-5 that some clusters must be
+refined at some speeds. Block inverse iteration X <- P(sigma)^-1 P'(sigma) X at one shift per
 cluster of (nearly) equal eigenvalues, each solve refined once on the full pencil, then a
 Rayleigh-Ritz step in the cluster's span (Jacobi-scaled), does it in one to three steps.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
@@ -17,6 +19,7 @@ from numpy.typing import NDArray
 
 from spindyn.analyses.heads_resolvent import ExactHeadOperator
 from spindyn.pencil import scaled_residuals
+from spindyn.solvers.checks import EIGENVALUE_TOLERANCE
 from spindyn.system import SpinningSystem
 
 CLUSTER_RELATIVE_GAP = 1e-6
@@ -26,9 +29,16 @@ disks' modes; a model's accuracy, eq. S.28, does not separate them further)."""
 REFINE_STEPS = 4
 """Most inverse-iteration steps of a cluster."""
 
+REFINE_ABOVE = 0.5 * EIGENVALUE_TOLERANCE
+"""A cluster is refined where the first-order error bound |y|^T |r| / d of some mode (eq.
+S.28) is above this, half the tolerance: the reduced basis' eigenvalues are two-sided
+(Petrov-Galerkin) Ritz values, whose actual error is quadratic in the basis' (1e-14 to 1e-11
+against the dense solution at 5400 rpm, where the bound says 1e-7 to 7e-6), so refining
+serves the bound, and only where the bound needs it."""
+
 REFINED_BOUND = 1e-7
-"""A cluster is refined until the first-order error bound of each of its modes (eq. S.28,
-residual times its condition) is below this, two decades under the tolerance of 1e-5..."""
+"""A cluster, once refined, is refined until the bound of each of its modes is below this,
+two decades under the tolerance..."""
 
 RESIDUAL_FLOOR = 1e-15
 """... or its scaled residuals (eq. S.10) reach rounding."""
@@ -79,23 +89,30 @@ def refine_exactly(
     y = np.array(left_shapes, dtype=complex)
     mass, damping, stiffness = system.at(w)
     weights = system.jacobi_weights[:, None]
-    # the factor ||W x|| ||W y|| / (|lambda| |y^H P' x|) of the first-order bound (eq. S.28)
-    derivative = 2.0 * lam * (mass @ x) + damping @ x
-    condition = (
-        np.linalg.norm(weights * x, axis=0)
-        * np.linalg.norm(weights * y, axis=0)
-        / np.maximum(np.abs(lam) * np.abs(np.einsum("ij,ij->j", y.conj(), derivative)), 1e-300)
-    )
 
     def products(z: NDArray[np.complex128]) -> tuple[NDArray[np.complex128], ...]:
         return mass @ z, damping @ z, stiffness @ z
 
+    # the first-order bound |y|^T |r| / (|lambda| |y^H P' x|) of eq. S.28, every mode at once
+    all_mx, all_dx, all_kx = products(x)
+    denominator = np.maximum(
+        np.abs(lam) * np.abs(np.einsum("ij,ij->j", y.conj(), 2.0 * lam * all_mx + all_dx)),
+        1e-300,
+    )
+
+    def bounds(
+        members: NDArray[np.int64], lam_c: NDArray[np.complex128], *xs: Any
+    ) -> NDArray[np.float64]:
+        _, mx, dx, kx = xs
+        r = lam_c**2 * mx + lam_c * dx + kx
+        return np.einsum("ij,ij->j", np.abs(y[:, members]), np.abs(r)) / denominator[members]
+
     for members in _clusters(lam):
         xc, lam_c = x[:, members], lam[members]
-        mx, dx, kx = products(xc)
-        rho = scaled_residuals(weights[:, 0], lam_c, xc, mx, dx, kx)
-        if np.all(rho * condition[members] <= REFINED_BOUND):
+        mx, dx, kx = all_mx[:, members], all_dx[:, members], all_kx[:, members]
+        if np.all(bounds(members, lam_c, xc, mx, dx, kx) <= REFINE_ABOVE):
             continue  # the reduced model's modes are accurate enough already
+        rho = scaled_residuals(weights[:, 0], lam_c, xc, mx, dx, kx)
         # the shift a little off the eigenvalues, to the right: a mode the heads barely move
         # is also an eigenvalue of the head-free P0, and P0(sigma)^-1 must stay well
         # conditioned for the Woodbury identity (eq. H.9)
@@ -121,7 +138,8 @@ def refine_exactly(
             rho = scaled_residuals(weights[:, 0], lam_c, xc, mx, dx, kx)
             if float(rho.max()) < best[0]:
                 best = (float(rho.max()), lam_c, xc, mx, dx)
-            if np.all(rho * condition[members] <= REFINED_BOUND) or rho.max() < RESIDUAL_FLOOR:
+            refined_enough = bounds(members, lam_c, xc, mx, dx, kx) <= REFINED_BOUND
+            if np.all(refined_enough) or rho.max() < RESIDUAL_FLOOR:
                 break
         _, lam_c, xc, mx, dx = best
         # the left vectors (of the reduced model: the first-order bound needs them to first

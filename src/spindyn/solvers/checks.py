@@ -84,7 +84,7 @@ def finalize_modes(
         residuals,
         y_all,
         conservative=conservative,
-        products=(mass_x, vel),
+        products=(mass_x, vel, stiff),
     )
     return ModeSet(
         spin_speed_rad_s=float(spin_speed_rad_s),
@@ -180,26 +180,23 @@ def error_bounds(
     left_shapes: NDArray[np.complex128] | None = None,
     *,
     conservative: bool = True,
-    products: tuple[NDArray[np.complex128], NDArray[np.complex128]] | None = None,
+    products: tuple[NDArray[np.complex128], ...] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Bounds on the relative error |delta lambda| / |lambda| of each eigenvalue (eq. S.28):
-    (from rounding the model's entries, from the residual).
-
-    With y the left eigenvector (y = x on a conservative model) and d = |lambda|
-    |y^H (2 lambda M + D) x|:
+    (from rounding the model's entries, from the residual). With y the left eigenvector (y = x
+    on a conservative model), d = |lambda| |y^H (2 lambda M + D) x| and r = P(lambda) x:
 
     - rounding: eps (|lambda|^2 |y|^T|M||x| + |lambda| |y|^T|D||x| + |y|^T|K||x|) / d, the
       componentwise condition number times the rounding of an entry: what the assembled model
-      itself allows, whichever path solves it; large where a mode moves a very stiff part as
-      a rigid body (its elastic energy is a small difference of large rounded numbers);
-    - residual: on a conservative model the eigenvalue is a Rayleigh quotient (eq. S.31) of a
-      Hermitian problem and its error is rho^2 / relative gap (Kato-Temple, in the
-      Jacobi-scaled norm of eq. S.10, eq. S.14), gap the distance to the nearest eigenvalue
-      outside its cluster; on a non-conservative one the first-order bound
-      ||W^-1 r|| ||W y|| / d (Tisseur 2000), with y = x where ``left_shapes`` is None (then an
-      estimate rather than a bound). The paper's QR (``dense-qr``), whose shapes need not be
-      accurate in that norm where the spectrum is wide, is certified only by agreement
-      (``certify``).
+      itself allows, whichever path solves it (large where a mode moves a very stiff part);
+    - residual: on a conservative model the eigenvalue is a Rayleigh quotient (eq. S.31) and
+      its error rho^2 / relative gap (Kato-Temple in the Jacobi-scaled norm, eq. S.14), gap the
+      distance to the nearest eigenvalue outside its cluster; on a non-conservative one the
+      first-order bound |y|^T |r| / d of |y^H r| / d (Tisseur 2000 with the mode's best
+      diagonal weighting: never above ||W^-1 r|| ||W y|| / d), an estimate where y = x
+      (``left_shapes`` None). ``dense-qr`` is certified by agreement only (``certify``).
+
+    ``products``: (M x, D x, K x) if the caller has them.
     """
     lam = np.asarray(eigenvalues, dtype=complex)
     x = np.asarray(shapes, dtype=complex).reshape(system.n_dofs, -1)
@@ -207,10 +204,7 @@ def error_bounds(
         return np.zeros(0), np.zeros(0)
     y = x if left_shapes is None else np.asarray(left_shapes, dtype=complex)
     mag = np.abs(lam)
-    if products is None:
-        mass_x, vel, _ = system.products(spin_speed_rad_s, x, stiffness=False)
-    else:
-        mass_x, vel = products
+    mass_x, vel, stiff = products or system.products(spin_speed_rad_s, x, not conservative)
     d = mag * np.abs(np.einsum("ij,ij->j", y.conj(), 2.0 * lam * mass_x + vel))
     safe_d = np.where(d > 0, d, np.inf)
     rounding = ROUNDING * system.rounding_forms(spin_speed_rad_s, x, y, mag) / safe_d
@@ -219,8 +213,8 @@ def error_bounds(
         rel_gap = _cluster_gaps(lam, residuals) / np.where(mag > 0, mag, 1.0)
         b = residuals**2 / rel_gap
     else:
-        w = system.jacobi_weights[:, None]
-        b = residuals * np.linalg.norm(x * w, axis=0) * np.linalg.norm(y * w, axis=0) / safe_d
+        r = lam**2 * mass_x + lam * vel + stiff
+        b = np.einsum("ij,ij->j", np.abs(y), np.abs(r)) / safe_d
     zero = mag == 0
     return np.where(zero, 0.0, rounding), np.where(zero, 0.0, b)
 
