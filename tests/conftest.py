@@ -23,3 +23,18 @@ def _film_cache_in_a_temporary_folder(tmp_path_factory):
     the user's cache."""
     os.environ["SPINDYN_CACHE_DIR"] = str(tmp_path_factory.mktemp("spindyn-cache"))
     yield
+
+
+@pytest.fixture(autouse=True)
+def _signal_handlers_left_as_found():
+    """No test leaves this process' SIGINT or SIGTERM disposition changed: the tests run after
+    it in the same worker (pytest-xdist) would see it (gmsh.initialize() sets SIGINT to its
+    default action unless told not to, which made the Ctrl-C tests fail by chance)."""
+    import signal
+
+    before = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    yield
+    changed = {sig.name for sig, h in before.items() if signal.getsignal(sig) is not h}
+    for sig, handler in before.items():
+        signal.signal(sig, handler)
+    assert not changed, f"the test left the handler of {sorted(changed)} changed"

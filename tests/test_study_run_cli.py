@@ -138,9 +138,13 @@ def test_an_interrupt_in_a_deferred_block_is_raised_when_the_block_ends() -> Non
     from spindyn.infra.processes import interrupts_deferred
 
     reached = []
-    with pytest.raises(KeyboardInterrupt):
-        with interrupts_deferred():
-            signal.raise_signal(signal.SIGINT)
-            reached.append("end of the block")
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # as the CLI runs
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with interrupts_deferred():
+                signal.raise_signal(signal.SIGINT)
+                reached.append("end of the block")
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert reached == ["end of the block"]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored

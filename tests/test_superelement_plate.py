@@ -33,7 +33,7 @@ POSITIONS = (0, 1, 3, 5)
 
 def plate_mesh(path: Path, size_m: float) -> Path:
     """A disk of RADIUS_M extruded through THICKNESS_M in one layer of tetrahedra."""
-    gmsh.initialize()
+    gmsh.initialize(interruptible=False)  # leaves this process' SIGINT handler alone
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.model.add("plate")
