@@ -3,6 +3,7 @@ kernel (nbclient + ipykernel, from the ``test`` extra) and shows what it says it
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 
 import pytest
@@ -20,7 +21,13 @@ def test_the_example_notebook_executes_and_draws_its_pictures(tmp_path: Path) ->
         kernel_name="python3",
         resources={"metadata": {"path": str(NOTEBOOK.parent)}},
     )
-    client.execute()
+    previous = signal.getsignal(signal.SIGINT)
+    try:
+        client.execute()
+    finally:
+        # jupyter_client's kernel manager installs its own SIGINT handler in this process and
+        # leaves it: the Ctrl-C tests that run after this one in the same worker need theirs
+        signal.signal(signal.SIGINT, previous)
     code = [c for c in nb.cells if c.cell_type == "code"]
     errors = [o for c in code for o in c.get("outputs", []) if o.get("output_type") == "error"]
     assert errors == []
