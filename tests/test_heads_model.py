@@ -113,3 +113,19 @@ def test_cyclic_path_refuses_a_model_with_a_head():
     # the head-free model keeps its harmonic blocks
     free, _ = head_free_system(system)
     assert harmonic_transformation(free) is not None
+
+
+def test_a_disk_without_a_head_keeps_its_harmonic_blocks_beside_a_loaded_one():
+    """The decomposition leaves out the disk a head touches and transforms the other: the
+    cyclic path then solves the model exactly (its modes those of the dense solver)."""
+    second = disk_text().split("[[disks]]")[1].replace('name = "disk1"', 'name = "disk2"')
+    second = second.replace("z_m = 0.0", "z_m = 0.005")
+    text = disk_text() + "[[disks]]" + second + head_text(stiffness_n_m=2e3, moving_mass_kg=1e-4)
+    system = model(text).build_system()
+    dec = harmonic_transformation(system)
+    assert dec is not None and [d.name for d in dec.disks] == ["disk2"]
+    speed = 300.0
+    (cyclic,) = sweep_modes(system, [speed], 12, "cyclic", n_workers=1)
+    (dense,) = sweep_modes(system, [speed], 12, "dense", n_workers=1)
+    assert cyclic.solver == "cyclic"
+    np.testing.assert_allclose(cyclic.frequencies_hz, dense.frequencies_hz, rtol=1e-9)

@@ -32,6 +32,7 @@ from spindyn.infra.blas import blas_threads
 from spindyn.infra.memo import remember
 from spindyn.pencil import FIXED_PARTS, ParametricPencil, dense
 from spindyn.substructures.disk import DiskSubstructure
+from spindyn.substructures.head import HeadSubstructure
 from spindyn.system import SpinningSystem
 
 COUPLING_TOLERANCE = 1e-10
@@ -216,10 +217,12 @@ def _disk_half(dec: HarmonicDecomposition, block: HarmonicBlock) -> ParametricPe
 
 
 def _cyclic_disks(system: SpinningSystem) -> list[CyclicDisk]:
-    """Disks whose elastic coordinates are complete (ring, kind) groups of n_theta columns."""
+    """Disks whose elastic coordinates are complete (ring, kind) groups of n_theta columns and
+    that no head touches (a point load fixed in space breaks the disk's cyclic symmetry)."""
+    loaded = {sub.disk for sub in system.substructures if isinstance(sub, HeadSubstructure)}
     disks = []
     for sub, offset in zip(system.substructures, system.offsets, strict=True):
-        if not isinstance(sub, DiskSubstructure):
+        if not isinstance(sub, DiskSubstructure) or sub.name in loaded:
             continue
         n = int(sub.mesh.n_circumferential)
         coords = _sector_groups(sub, system.dof_coordinates[offset : offset + sub.n_dofs], n)

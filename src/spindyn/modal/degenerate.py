@@ -56,9 +56,9 @@ def resolve_degenerate_mode_sets(
     rotated in place (no copy of the shapes); ``mass_shapes``, ``velocity_shapes`` and
     ``energy_signs`` are rotated with them. ``operators``: M and G1 in the coordinates of
     the sets' shapes where they are not the system's (modes in harmonic coordinates,
-    ``harmonic_modes.mass_and_gyroscopic``), for the products the sets do not carry.
+    ``harmonics.block_pencil.mass_and_gyroscopic``), for the products the sets do not carry.
     ``block_of_rows``: where the shapes' coordinates are those of a block-diagonal pencil
-    (``harmonic_modes.block_of_rows``), the clusters of modes of distinct blocks are left as
+    (``harmonics.block_pencil.block_of_rows``), the clusters of modes of distinct blocks are left as
     they are (``coupled_clusters``).
     """
     sets = list(mode_sets)
