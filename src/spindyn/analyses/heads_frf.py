@@ -26,6 +26,7 @@ from spindyn.analyses.heads_basis import head_free_system, head_parts
 from spindyn.analyses.heads_resolvent import exact_operator
 from spindyn.infra.blas import blas_threads
 from spindyn.infra.errors import ModelError
+from spindyn.infra.streamed import in_order
 from spindyn.infra.units import rpm_to_rad_s
 from spindyn.system import SpinningSystem
 
@@ -52,8 +53,10 @@ def head_receptance(
     force: NDArray[np.float64],
     response: NDArray[np.float64],
     frequency_hz: NDArray[np.float64],
+    n_workers: int = 2,
 ) -> NDArray[np.complex128]:
-    """c_r^T Z(i w)^-1 c_f at every frequency [m/N] (eqs. X.12, H.9, H.13)."""
+    """c_r^T Z(i w)^-1 c_f at every frequency [m/N] (eqs. X.12, H.9, H.13); the frequencies
+    are independent solves, shared out to ``n_workers`` forked processes."""
     heads = head_parts(system)
     op = None
     if heads:
@@ -62,16 +65,19 @@ def head_receptance(
     if op is None:
         return direct_receptance(system, spin_speed_rad_s, force, response, frequency_hz)
     mass, damping, stiffness = system.at(spin_speed_rad_s)
-    out = np.empty(len(frequency_hz), dtype=complex)
+
+    def at(f_hz: float) -> complex:
+        s = 2j * math.pi * f_hz
+        resolvent = op.at(system.n_dofs, spin_speed_rad_s, s)
+        x = resolvent.solve(force)
+        r = force[:, None] - (s**2 * (mass @ x) + s * (damping @ x) + stiffness @ x)
+        x = x + resolvent.solve(r)  # iterative refinement on the full pencil
+        return complex(response @ x[:, 0])
+
+    frequencies = [float(f) for f in np.asarray(frequency_hz, dtype=float)]
     with blas_threads(1):
-        for i, f_hz in enumerate(np.asarray(frequency_hz, dtype=float)):
-            s = 2j * math.pi * f_hz
-            resolvent = op.at(system.n_dofs, spin_speed_rad_s, s)
-            x = resolvent.solve(force)
-            r = force[:, None] - (s**2 * (mass @ x) + s * (damping @ x) + stiffness @ x)
-            x = x + resolvent.solve(r)  # iterative refinement on the full pencil
-            out[i] = complex(response @ x[:, 0])
-    return out
+        values = list(in_order("processes", at, frequencies, n_workers, item_bytes=16))
+    return np.asarray(values, dtype=complex)
 
 
 def head_frequency_response(
