@@ -80,13 +80,16 @@ def main() -> None:
                 f"head-free (the basis included); accepted by {paths}"
             )
     chain = rad[: args.chain_speeds]
+    if not len(chain):
+        return
     sets, t_chain = _timed(
         lambda: sweep_modes(damped, chain, N_MODES, "auto", n_workers=1), repeat=1
     )
     per_chain = t_chain / len(chain)
     print(
         f"registry chain on the damped model: {per_chain:7.1f} s/speed = "
-        f"{per_chain / per_free:7.0f} x the 2-worker head-free sweep ({sets[0].path})"
+        f"{per_chain / per_free:7.0f} x the 2-worker head-free sweep "
+        f"({sets[0].attempts[-1].solver})"
     )
 
 
