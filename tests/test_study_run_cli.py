@@ -129,7 +129,7 @@ def test_ctrl_c_at_the_terminal_prints_one_line(tmp_path: Path) -> None:
         if run.poll() is None:
             os.killpg(run.pid, signal.SIGKILL)
             run.wait()
-    assert run.returncode == 130
+    assert run.returncode == 130, (run.returncode, stderr[-2000:])
     assert stderr.strip().splitlines() == ["spindyn: interrupted (Ctrl-C)"], stderr
     assert stdout == ""
 
