@@ -73,26 +73,37 @@ def dask_client(
     n = default_workers() if workers is None else int(workers)
     if n < 1:
         raise InputError("--workers must be >= 1; fix: give a whole number of worker processes")
-    with contextlib.ExitStack() as stack:
-        # a Ctrl-C while the cluster starts is handled once it has started (and is then
-        # closed by the stack), not inside LocalCluster, whose half-made state fails at exit
-        with (
-            interrupts_deferred(),
-            dask.config.set({"distributed.nanny.pre-spawn-environ": ONE_THREAD_ENV}),
-        ):
-            cluster = stack.enter_context(
-                LocalCluster(
-                    n_workers=n,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=":0",  # a free port: never clash with another cluster
-                    silence_logs=logging.ERROR,
-                    env=ONE_THREAD_ENV,
-                    preload=[WORKER_PRELOAD],
+    distributed_log = logging.getLogger("distributed")
+    level = distributed_log.level
+    try:
+        with contextlib.ExitStack() as stack:
+            # a Ctrl-C while the cluster starts is handled once it has started (and is then
+            # closed by the stack), not inside LocalCluster, whose half-made state fails at exit
+            with (
+                interrupts_deferred(),
+                dask.config.set({"distributed.nanny.pre-spawn-environ": ONE_THREAD_ENV}),
+            ):
+                cluster = stack.enter_context(
+                    LocalCluster(
+                        n_workers=n,
+                        threads_per_worker=1,
+                        processes=True,
+                        dashboard_address=":0",  # a free port: never clash with another cluster
+                        silence_logs=logging.ERROR,
+                        env=ONE_THREAD_ENV,
+                        preload=[WORKER_PRELOAD],
+                    )
                 )
-            )
-            local = stack.enter_context(Client(cluster))
-        yield local
+                local = stack.enter_context(Client(cluster))
+            try:
+                yield local
+            except KeyboardInterrupt:
+                # the user stopped the study: what the cluster logs as it is torn down (cancelled
+                # tasks, closed connections) is not news, and the command says it in one line
+                distributed_log.setLevel(logging.CRITICAL)
+                raise
+    finally:
+        distributed_log.setLevel(level)
 
 
 def _serial_batches(context: StudyContext, pending: list[int]) -> Iterator[list[dict[str, Any]]]:
