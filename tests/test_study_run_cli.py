@@ -148,3 +148,39 @@ def test_an_interrupt_in_a_deferred_block_is_raised_when_the_block_ends() -> Non
     finally:
         signal.signal(signal.SIGINT, previous)
     assert reached == ["end of the block"]
+
+
+def test_an_interrupt_in_a_study_quiets_the_cluster_teardown_and_then_restores_logging(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    import logging
+
+    from distributed import Client
+
+    from spindyn.analyses.tolerance.runner import dask_client
+
+    close = Client.close
+
+    def noisy_close(self, *args, **kwargs):  # type: ignore[no-untyped-def]
+        logging.getLogger("distributed.client").warning("a message of the teardown")
+        return close(self, *args, **kwargs)
+
+    monkeypatch.setattr(Client, "close", noisy_close)
+
+    messages: list[str] = []
+
+    class Kept(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            messages.append(record.getMessage())
+
+    client_log = logging.getLogger("distributed.client")  # its own handler, not silenced
+    kept = Kept()
+    client_log.addHandler(kept)
+    try:
+        with pytest.raises(KeyboardInterrupt), dask_client(workers=1):
+            raise KeyboardInterrupt
+        assert logging.root.manager.disable == logging.NOTSET  # restored for the next study
+        client_log.warning("a later warning")
+    finally:
+        client_log.removeHandler(kept)
+    assert messages == ["a later warning"]  # nothing from the teardown, the rest as before

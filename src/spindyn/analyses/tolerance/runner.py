@@ -73,8 +73,7 @@ def dask_client(
     n = default_workers() if workers is None else int(workers)
     if n < 1:
         raise InputError("--workers must be >= 1; fix: give a whole number of worker processes")
-    distributed_log = logging.getLogger("distributed")
-    level = distributed_log.level
+    disabled = logging.root.manager.disable
     try:
         with contextlib.ExitStack() as stack:
             # a Ctrl-C while the cluster starts is handled once it has started (and is then
@@ -99,11 +98,12 @@ def dask_client(
                 yield local
             except KeyboardInterrupt:
                 # the user stopped the study: what the cluster logs as it is torn down (cancelled
-                # tasks, closed connections) is not news, and the command says it in one line
-                distributed_log.setLevel(logging.CRITICAL)
+                # tasks, closed connections; distributed.client has a handler of its own, which
+                # silence_logs leaves alone) is not news, and the command says it in one line
+                logging.disable(logging.CRITICAL)
                 raise
     finally:
-        distributed_log.setLevel(level)
+        logging.disable(disabled)
 
 
 def _serial_batches(context: StudyContext, pending: list[int]) -> Iterator[list[dict[str, Any]]]:
