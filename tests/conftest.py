@@ -19,9 +19,16 @@ import pytest  # noqa: E402
 
 @pytest.fixture(autouse=True, scope="session")
 def _film_cache_in_a_temporary_folder(tmp_path_factory):
-    """Film results cached on disk (spindyn.infra.cache) go to a folder of this session, not
-    the user's cache."""
-    os.environ["SPINDYN_CACHE_DIR"] = str(tmp_path_factory.mktemp("spindyn-cache"))
+    """Film results cached on disk (spindyn.infra.cache) go to a folder of this test run, not
+    the user's cache; the run's xdist workers share it, as a user's commands share theirs
+    (the FDB example's films cost 28 s cold on the 2-core machine, and seven files use them;
+    the cache writes each entry atomically)."""
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        root = root.parent  # this run's folder, above each worker's own
+    folder = root / "spindyn-cache"
+    folder.mkdir(exist_ok=True)
+    os.environ["SPINDYN_CACHE_DIR"] = str(folder)
     yield
 
 

@@ -1,7 +1,9 @@
 """Studies on Dask equal the serial loop bit for bit, and a resumed study recomputes nothing.
 
-The serial reference is itself a resumed run (120 samples, then extended to 200), so the file
-runs 200 + 200 + 30 samples of a coarse 3-disk spindle (~0.06 s each) and two LocalClusters.
+The serial reference is itself a resumed run (50 samples, then extended to 80), so the file
+runs 80 + 80 + 10 + 30 samples of a coarse 3-disk spindle (0.06-0.3 s each) and two
+LocalClusters. On two workers the 80 samples are 40 tasks of two (``runner._chunk_size``), so
+the order in which they finish varies as it does in a long study.
 """
 
 from __future__ import annotations
@@ -17,14 +19,16 @@ from spindyn.analyses.tolerance.results import PARTS_DIR, RESULTS_FILE
 from spindyn.analyses.tolerance.runner import dask_client
 from tolerance_helpers import hdd_study
 
-N = 200
+N = 80
+FIRST = 50
+"""Samples of the first serial run, which the second extends to N (a resume)."""
 
 
 @pytest.fixture(scope="module")
 def study_files(tmp_path_factory):
     root = tmp_path_factory.mktemp("study")
     return {
-        "first": hdd_study(root / "first.toml", 120),
+        "first": hdd_study(root / "first.toml", FIRST),
         "full": hdd_study(root / "full.toml", N),
         "root": root,
     }
@@ -32,10 +36,10 @@ def study_files(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def serial(study_files, monkeypatch_module):
-    """Serial run of 120 samples, then extended to 200 in the same out dir (a resume)."""
+    """Serial run of FIRST samples, then extended to N in the same out dir (a resume)."""
     out = study_files["root"] / "serial-out"
     first = run_study(study_files["first"], out, serial=True, batch_rows=40)
-    assert list(first["sample_id"]) == list(range(120))
+    assert list(first["sample_id"]) == list(range(FIRST))
     calls: list[int] = []
     original = evaluate.evaluate_sample
 
@@ -71,7 +75,7 @@ def _assert_bitwise_equal(a: pd.DataFrame, b: pd.DataFrame) -> None:
 
 def test_resume_recomputes_only_the_missing_samples(serial):
     frame = serial["frame"]
-    assert serial["resumed_calls"] == list(range(120, N))
+    assert serial["resumed_calls"] == list(range(FIRST, N))
     assert list(frame["sample_id"]) == list(range(N))
     assert frame["error"].isna().all()
     assert np.isfinite(frame["U(0,1)b_hz@0rpm"]).all()
@@ -87,18 +91,18 @@ def test_two_workers_equal_the_serial_run_bit_for_bit(serial, study_files, two_w
     _assert_bitwise_equal(on_dask, serial["frame"])
     per_worker = two_workers.run(lambda: evaluate.EVALUATIONS[0])
     assert len(per_worker) == 2 and sum(per_worker.values()) - evaluations_before == N
-    # resume on the cluster: drop the finished results, keep 180 rows -> only 20 recomputed
+    # resume on the cluster: drop the finished results, keep N - 10 rows -> only 10 recomputed
     out = tmp_path / "resume-out"
     shutil.copytree(serial["out"], out)
     (out / RESULTS_FILE).unlink()
-    kept = on_dask.iloc[:180]
+    kept = on_dask.iloc[: N - 10]
     assert not (out / PARTS_DIR).exists()  # a finished study removes its parts folder
     (out / PARTS_DIR).mkdir()
     kept.to_parquet(out / PARTS_DIR / "part-000000.parquet", index=False)
     before = sum(two_workers.run(lambda: evaluate.EVALUATIONS[0]).values())
     resumed = run_study(study_files["full"], out, client=two_workers)
     after = sum(two_workers.run(lambda: evaluate.EVALUATIONS[0]).values())
-    assert after - before == N - 180
+    assert after - before == 10
     _assert_bitwise_equal(resumed, serial["frame"])
 
 
