@@ -147,16 +147,7 @@ class HarmonicPencil(ParametricPencil):
         a = self.sums.absolute
         u = self.group_moduli(shapes)
         v = u if left_shapes is shapes else self.group_moduli(left_shapes)
-        om = abs(spin_speed_rad_s)
-        out = abs_lambda**2 * (a.mass @ u) + a.stiffness @ u + om**2 * (a.stiffness_per_rad_s2 @ u)
-        d_u = a.damping @ u + om * (a.gyroscopic_per_rad_s @ u)
-        for term in a.speed_terms:
-            c_j = abs(float(term.coefficient(spin_speed_rad_s)))
-            if term.role == "velocity":
-                d_u = d_u + c_j * (term.matrix @ u)
-            else:
-                out = out + c_j * (term.matrix @ u)
-        out = out + abs_lambda * d_u
+        out = a.absolute_products(spin_speed_rad_s, u, abs_lambda)  # the sums are >= 0
         return np.asarray(np.einsum("ij,ij->j", v, out))
 
 
